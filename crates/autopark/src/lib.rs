@@ -1,0 +1,14 @@
+//! # autopark
+//!
+//! The parking domain of the hybrid AI parking system of Lee, Lin & Shiu (2009),
+//! extended: vehicle model, exact footprint geometry, scenarios, reference paths,
+//! ready-for-parking regions, the Petri-net decision kernel, the GA path optimiser,
+//! the two-stage fuzzy controller and the closed-loop simulator.
+//!
+//! SI units inside (metres, seconds, radians). A pose is the rear-axle centre.
+#![warn(missing_docs)]
+
+pub mod angle;
+pub mod controller;
+pub mod geometry;
+pub mod vehicle;

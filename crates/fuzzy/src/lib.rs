@@ -1,0 +1,2 @@
+//! fuzzy
+#![warn(missing_docs)]

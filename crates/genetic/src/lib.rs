@@ -1,0 +1,2 @@
+//! genetic
+#![warn(missing_docs)]

@@ -1,0 +1,2 @@
+//! petri
+#![warn(missing_docs)]
