@@ -11,4 +11,6 @@
 pub mod angle;
 pub mod controller;
 pub mod geometry;
+pub mod path;
+pub mod quintic;
 pub mod vehicle;
