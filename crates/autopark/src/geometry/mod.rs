@@ -1,1 +1,21 @@
-//! geometry (in progress)
+//! Exact planar geometry for footprint collision: polygons, oriented rectangles, the
+//! separating-axis test, clearance distances and the swept-footprint check along a path.
+//!
+//! Written here rather than taken from parry2d: parry is f32-first and heavy, and the
+//! queries we need (rectangle against polygon, with a distance) are small. `parry2d-f64`
+//! is used as an oracle in the property tests.
+
+pub mod distance;
+pub mod intersect;
+pub mod polygon;
+pub mod rect;
+pub mod sat;
+pub mod swept;
+pub mod world;
+
+pub use distance::{rect_polygon_distance, segment_distance};
+pub use intersect::rect_intersects_polygon;
+pub use polygon::Polygon;
+pub use rect::OrientedRect;
+pub use swept::{check_path, Contact};
+pub use world::{Margins, Obstacle, ObstacleKind, World};

@@ -1,0 +1,73 @@
+//! Whole-footprint collision: what the paper's corner test misses, and the swept check.
+
+use autopark::geometry::{
+    check_path, rect_intersects_polygon, Margins, Obstacle, ObstacleKind, OrientedRect, Polygon,
+    World,
+};
+use autopark::path::{Gear, Path, Segment};
+use autopark::vehicle::{Pose, Vehicle};
+use glam::DVec2;
+
+#[test]
+fn side_crossing_an_obstacle_corner_is_a_collision_with_all_corners_outside() {
+    let car = Vehicle::camry();
+    let pose = Pose::new(0.0, 0.0, 0.0);
+    // A post whose corner pokes 5 cm into the car's right side, midway along it.
+    let post = Polygon::rect(DVec2::new(1.0, -1.5), DVec2::new(1.4, -0.86)).unwrap();
+    let corners = car.corners(pose);
+    assert!(
+        corners.iter().all(|c| !post.contains(*c)),
+        "no corner is inside the post"
+    );
+    let rect = OrientedRect::footprint(&car, pose);
+    assert!(rect_intersects_polygon(&rect, &post));
+}
+
+#[test]
+fn swept_test_finds_contact_between_sparse_samples() {
+    let car = Vehicle::camry();
+    // The path has only its two end samples 10 m apart; a thin pole stands halfway.
+    let pole = Polygon::rect(DVec2::new(5.0, 0.0), DVec2::new(5.05, 0.05)).unwrap();
+    let world = World {
+        boundary: None,
+        obstacles: vec![Obstacle {
+            name: "pole".into(),
+            kind: ObstacleKind::Other,
+            polygon: pole,
+        }],
+    };
+    let seg = Segment::line(Pose::new(-2.0, 0.0, 0.0), 10.0, Gear::Forward, 20.0);
+    assert_eq!(seg.points.len(), 2);
+    let contact = check_path(&car, &world, &Margins::ZERO, &Path::new(vec![seg])).unwrap_err();
+    // The front bumper (3.725 m ahead of the rear axle) meets the pole at x = 5.0.
+    assert!(
+        (contact.pose.x + 3.725 - 5.0).abs() < 1e-3,
+        "{:?}",
+        contact.pose
+    );
+    assert_eq!(contact.obstacle, Some(0));
+}
+
+#[test]
+fn swept_test_respects_margins_and_passes_clear_paths() {
+    let car = Vehicle::camry();
+    let wall = Polygon::rect(DVec2::new(-10.0, 1.11), DVec2::new(20.0, 2.0)).unwrap();
+    let world = World {
+        boundary: None,
+        obstacles: vec![Obstacle {
+            name: "wall".into(),
+            kind: ObstacleKind::Wall,
+            polygon: wall,
+        }],
+    };
+    // The car's left side is at y = 0.91: 0.2 m from the wall.
+    let path = Path::new(vec![Segment::line(
+        Pose::new(0.0, 0.0, 0.0),
+        8.0,
+        Gear::Forward,
+        0.5,
+    )]);
+    let slack = check_path(&car, &world, &Margins::uniform(0.1), &path).unwrap();
+    assert!((slack - 0.1).abs() < 1e-9);
+    assert!(check_path(&car, &world, &Margins::uniform(0.3), &path).is_err());
+}
