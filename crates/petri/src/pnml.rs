@@ -1,0 +1,798 @@
+//! PNML (ISO/IEC 15909-2) import and export of place/transition nets.
+//!
+//! Supported: `<pnml><net type=".../ptnet">` with places (`<name>`,
+//! `<initialMarking>`), transitions (`<name>`) and arcs (`<inscription>`), on one
+//! or several (nested) pages, which are flattened. Graphics and foreign
+//! `<toolspecific>` blocks are ignored. Place capacities, which the P/T grammar
+//! lacks, travel in a `<toolspecific tool="autopark-petri">` block that other
+//! tools skip.
+
+use std::collections::{HashMap, HashSet};
+
+use quick_xml::escape::{escape, resolve_predefined_entity};
+use quick_xml::events::{BytesStart, Event};
+use quick_xml::Reader;
+use thiserror::Error;
+
+use crate::net::{ArcDirection, Net, PlaceId, TransitionId};
+
+/// The P/T net type of the 2009 grammar, written on export.
+pub const PTNET_TYPE: &str = "http://www.pnml.org/version-2009/grammar/ptnet";
+/// The core-model type (no inscriptions in theory; pm4py writes it), accepted on import.
+pub const CORE_TYPE: &str = "http://www.pnml.org/version-2009/grammar/pnmlcoremodel";
+/// `tool` of the `<toolspecific>` block carrying place capacities.
+pub const TOOL_NAME: &str = "autopark-petri";
+
+/// Why a PNML document could not be read as a P/T net. Every variant names the
+/// offending element and its 1-based line in the input.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum PnmlError {
+    /// The text is not well-formed XML.
+    #[error("line {line}: not well-formed XML: {message}")]
+    Xml {
+        /// Line of the error.
+        line: usize,
+        /// What the XML parser reported.
+        message: String,
+    },
+    /// No `<net>` element in the document.
+    #[error("line {line}: no <net> element found")]
+    NoNet {
+        /// Last line of the document.
+        line: usize,
+    },
+    /// More than one `<net>`: which one to load would be a guess.
+    #[error("line {line}: a second <net> element; only one net per document is supported")]
+    MultipleNets {
+        /// Line of the second `<net>`.
+        line: usize,
+    },
+    /// A net type other than P/T (e.g. a coloured or symmetric net).
+    #[error("line {line}: <net> of type '{net_type}' is not a place/transition net")]
+    UnsupportedNetType {
+        /// The `type` attribute found.
+        net_type: String,
+        /// Line of the `<net>`.
+        line: usize,
+    },
+    /// An element lacks a required attribute (or has it empty).
+    #[error("line {line}: <{element}> has no '{attribute}' attribute")]
+    MissingAttribute {
+        /// Element name (`place`, `transition`, `arc`, `net`).
+        element: &'static str,
+        /// Attribute name (`id`, `source`, `target`).
+        attribute: &'static str,
+        /// Line of the element.
+        line: usize,
+    },
+    /// Two objects with the same id (ids are unique across places, transitions and arcs).
+    #[error("line {line}: <{element}> reuses id '{id}' (first used on line {first_line})")]
+    DuplicateId {
+        /// Element name of the second use.
+        element: &'static str,
+        /// The id.
+        id: String,
+        /// Line of the second use.
+        line: usize,
+        /// Line of the first use.
+        first_line: usize,
+    },
+    /// An arc end that names no place or transition of the net.
+    #[error(
+        "line {line}: <arc id='{arc}'> {end} '{node}' is not a place or transition of the net"
+    )]
+    UnknownNode {
+        /// Arc id.
+        arc: String,
+        /// `"source"` or `"target"`.
+        end: &'static str,
+        /// The id it names.
+        node: String,
+        /// Line of the arc.
+        line: usize,
+    },
+    /// An arc between two places or two transitions.
+    #[error("line {line}: <arc id='{arc}'> joins {kind} '{source_id}' to {kind} '{target_id}'; arcs must join a place and a transition")]
+    ArcSameKind {
+        /// Arc id.
+        arc: String,
+        /// `"place"` or `"transition"`.
+        kind: &'static str,
+        /// Source id.
+        source_id: String,
+        /// Target id.
+        target_id: String,
+        /// Line of the arc.
+        line: usize,
+    },
+    /// A marking, inscription or capacity that is not a non-negative integer.
+    #[error("line {line}: <{element}> of '{owner}' is '{value}': {reason}")]
+    InvalidNumber {
+        /// `initialMarking`, `inscription` or `capacity`.
+        element: &'static str,
+        /// Id of the place or arc it belongs to.
+        owner: String,
+        /// The text found.
+        value: String,
+        /// Why it was refused.
+        reason: &'static str,
+        /// Line of the `<text>` holding it.
+        line: usize,
+    },
+    /// An arc inscription of 0.
+    #[error("line {line}: <arc id='{arc}'> has weight 0 (weights must be >= 1)")]
+    ZeroWeight {
+        /// Arc id.
+        arc: String,
+        /// Line of the inscription.
+        line: usize,
+    },
+    /// A second arc with the same source and target.
+    #[error("line {line}: <arc id='{arc}'> duplicates an arc from '{source_id}' to '{target_id}'")]
+    DuplicateArc {
+        /// Arc id.
+        arc: String,
+        /// Source id.
+        source_id: String,
+        /// Target id.
+        target_id: String,
+        /// Line of the arc.
+        line: usize,
+    },
+    /// An initial marking above the place's capacity.
+    #[error("line {line}: <place id='{place}'> starts with {tokens} tokens, above its capacity {capacity}")]
+    InitialExceedsCapacity {
+        /// Place id.
+        place: String,
+        /// Initial tokens.
+        tokens: u32,
+        /// Capacity.
+        capacity: u32,
+        /// Line of the place.
+        line: usize,
+    },
+}
+
+/// Byte offset to 1-based line number.
+struct Lines {
+    newlines: Vec<usize>,
+}
+
+impl Lines {
+    fn new(text: &str) -> Self {
+        Lines {
+            newlines: text
+                .bytes()
+                .enumerate()
+                .filter(|&(_, b)| b == b'\n')
+                .map(|(i, _)| i)
+                .collect(),
+        }
+    }
+    fn line(&self, offset: u64) -> usize {
+        let offset = usize::try_from(offset).unwrap_or(usize::MAX);
+        self.newlines.partition_point(|&nl| nl < offset) + 1
+    }
+}
+
+/// A number read from a `<text>`, with where it was.
+#[derive(Debug, Clone)]
+struct RawText {
+    text: String,
+    line: usize,
+}
+
+#[derive(Debug, Default)]
+struct RawPlace {
+    id: String,
+    name: Option<String>,
+    initial: Option<RawText>,
+    capacity: Option<RawText>,
+    line: usize,
+}
+
+#[derive(Debug, Default)]
+struct RawTransition {
+    id: String,
+    name: Option<String>,
+    line: usize,
+}
+
+#[derive(Debug, Default)]
+struct RawArc {
+    id: String,
+    source: String,
+    target: String,
+    inscription: Option<RawText>,
+    line: usize,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Owner {
+    Net,
+    Place(usize),
+    Transition(usize),
+    Arc(usize),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Field {
+    Name,
+    InitialMarking,
+    Inscription,
+    Capacity,
+}
+
+struct Parser<'a> {
+    lines: Lines,
+    reader: Reader<&'a [u8]>,
+    stack: Vec<String>,
+    net_seen: bool,
+    net_id: Option<String>,
+    net_name: Option<String>,
+    places: Vec<RawPlace>,
+    transitions: Vec<RawTransition>,
+    arcs: Vec<RawArc>,
+    ids: HashMap<String, usize>,
+    /// The net / place / transition / arc elements we are inside, with the
+    /// stack depth of each; the last one owns the fields being read.
+    owners: Vec<(Owner, usize)>,
+    /// Depth of our own `<toolspecific>` inside a place, if inside one.
+    our_tool: Option<usize>,
+    /// The field whose `<text>` (or `<capacity>`) we are collecting.
+    collecting: Option<(Field, RawText)>,
+}
+
+fn parse_number(element: &'static str, owner: &str, raw: &RawText) -> Result<u32, PnmlError> {
+    let value = raw.text.trim();
+    let err = |reason| PnmlError::InvalidNumber {
+        element,
+        owner: owner.to_string(),
+        value: value.to_string(),
+        reason,
+        line: raw.line,
+    };
+    if value.is_empty() {
+        return Err(err("empty, expected a non-negative integer"));
+    }
+    if value.starts_with('-')
+        && value
+            .get(1..)
+            .is_some_and(|r| !r.is_empty() && r.bytes().all(|b| b.is_ascii_digit()))
+    {
+        return Err(err("negative"));
+    }
+    if !value.bytes().all(|b| b.is_ascii_digit()) {
+        return Err(err("not a non-negative integer"));
+    }
+    value
+        .parse::<u32>()
+        .map_err(|_| err("too large (above 4294967295)"))
+}
+
+impl<'a> Parser<'a> {
+    fn new(xml: &'a str) -> Self {
+        Parser {
+            lines: Lines::new(xml),
+            reader: Reader::from_str(xml),
+            stack: Vec::new(),
+            net_seen: false,
+            net_id: None,
+            net_name: None,
+            places: Vec::new(),
+            transitions: Vec::new(),
+            arcs: Vec::new(),
+            ids: HashMap::new(),
+            owners: Vec::new(),
+            our_tool: None,
+            collecting: None,
+        }
+    }
+
+    fn xml_error(&self, message: String) -> PnmlError {
+        PnmlError::Xml {
+            line: self.lines.line(self.reader.error_position()),
+            message,
+        }
+    }
+
+    fn attr(&self, e: &BytesStart<'_>, name: &[u8]) -> Result<Option<String>, PnmlError> {
+        for a in e.attributes() {
+            let a = a.map_err(|err| self.xml_error(err.to_string()))?;
+            if a.key.local_name().as_ref() == name {
+                let v = a
+                    .decode_and_unescape_value(self.reader.decoder())
+                    .map_err(|err| self.xml_error(err.to_string()))?;
+                return Ok(Some(v.into_owned()));
+            }
+        }
+        Ok(None)
+    }
+
+    fn required_id(
+        &self,
+        e: &BytesStart<'_>,
+        element: &'static str,
+        attribute: &'static str,
+        line: usize,
+    ) -> Result<String, PnmlError> {
+        match self.attr(e, attribute.as_bytes())? {
+            Some(v) if !v.is_empty() => Ok(v),
+            _ => Err(PnmlError::MissingAttribute {
+                element,
+                attribute,
+                line,
+            }),
+        }
+    }
+
+    fn claim(&mut self, element: &'static str, id: &str, line: usize) -> Result<(), PnmlError> {
+        if let Some(&first_line) = self.ids.get(id) {
+            return Err(PnmlError::DuplicateId {
+                element,
+                id: id.to_string(),
+                line,
+                first_line,
+            });
+        }
+        self.ids.insert(id.to_string(), line);
+        Ok(())
+    }
+
+    fn owner(&self) -> Option<(Owner, usize)> {
+        self.owners.last().copied()
+    }
+
+    fn start(&mut self, e: &BytesStart<'_>, line: usize) -> Result<(), PnmlError> {
+        let name = String::from_utf8_lossy(e.local_name().as_ref()).into_owned();
+        let depth = self.stack.len();
+        match name.as_str() {
+            "net" => {
+                if self.net_seen {
+                    return Err(PnmlError::MultipleNets { line });
+                }
+                self.net_seen = true;
+                let id = self.required_id(e, "net", "id", line)?;
+                if let Some(t) = self.attr(e, b"type")? {
+                    let t = t.trim();
+                    if t != PTNET_TYPE && t != CORE_TYPE {
+                        return Err(PnmlError::UnsupportedNetType {
+                            net_type: t.to_string(),
+                            line,
+                        });
+                    }
+                }
+                self.net_id = Some(id);
+                self.owners.push((Owner::Net, depth));
+            }
+            "place" if self.net_seen && self.owner().is_some_and(|(o, _)| o == Owner::Net) => {
+                let id = self.required_id(e, "place", "id", line)?;
+                self.claim("place", &id, line)?;
+                self.places.push(RawPlace {
+                    id,
+                    line,
+                    ..RawPlace::default()
+                });
+                self.owners
+                    .push((Owner::Place(self.places.len() - 1), depth));
+            }
+            "transition" if self.net_seen && self.owner().is_some_and(|(o, _)| o == Owner::Net) => {
+                let id = self.required_id(e, "transition", "id", line)?;
+                self.claim("transition", &id, line)?;
+                self.transitions.push(RawTransition {
+                    id,
+                    line,
+                    ..RawTransition::default()
+                });
+                self.owners
+                    .push((Owner::Transition(self.transitions.len() - 1), depth));
+            }
+            "arc" if self.net_seen && self.owner().is_some_and(|(o, _)| o == Owner::Net) => {
+                let id = self.required_id(e, "arc", "id", line)?;
+                let source = self.required_id(e, "arc", "source", line)?;
+                let target = self.required_id(e, "arc", "target", line)?;
+                self.claim("arc", &id, line)?;
+                self.arcs.push(RawArc {
+                    id,
+                    source,
+                    target,
+                    line,
+                    ..RawArc::default()
+                });
+                self.owners.push((Owner::Arc(self.arcs.len() - 1), depth));
+            }
+            "toolspecific" => {
+                if let Some((Owner::Place(_), d)) = self.owner() {
+                    if depth == d + 1 && self.attr(e, b"tool")?.as_deref() == Some(TOOL_NAME) {
+                        self.our_tool = Some(depth);
+                    }
+                }
+            }
+            "capacity" => {
+                if let (Some(t), Some((Owner::Place(_), _))) = (self.our_tool, self.owner()) {
+                    if depth == t + 1 {
+                        self.collecting = Some((
+                            Field::Capacity,
+                            RawText {
+                                text: String::new(),
+                                line,
+                            },
+                        ));
+                    }
+                }
+            }
+            "text" => {
+                if let Some((owner, d)) = self.owner() {
+                    // <owner><field><text>: the field is the direct child of the owner.
+                    if depth == d + 2 {
+                        let field = match (owner, self.stack.last().map(String::as_str)) {
+                            (_, Some("name")) => Some(Field::Name),
+                            (Owner::Place(_), Some("initialMarking")) => {
+                                Some(Field::InitialMarking)
+                            }
+                            (Owner::Arc(_), Some("inscription")) => Some(Field::Inscription),
+                            _ => None,
+                        };
+                        if let Some(f) = field {
+                            self.collecting = Some((
+                                f,
+                                RawText {
+                                    text: String::new(),
+                                    line,
+                                },
+                            ));
+                        }
+                    }
+                }
+            }
+            _ => {}
+        }
+        self.stack.push(name);
+        Ok(())
+    }
+
+    fn end(&mut self) {
+        let Some(name) = self.stack.pop() else { return };
+        let depth = self.stack.len();
+        if (name == "text" || name == "capacity") && self.collecting.is_some() {
+            if let (Some((field, raw)), Some((owner, _))) = (self.collecting.take(), self.owner()) {
+                match (field, owner) {
+                    (Field::Name, Owner::Net) => self.net_name = Some(raw.text.trim().to_string()),
+                    (Field::Name, Owner::Place(i)) => {
+                        if let Some(p) = self.places.get_mut(i) {
+                            p.name = Some(raw.text.trim().to_string());
+                        }
+                    }
+                    (Field::Name, Owner::Transition(i)) => {
+                        if let Some(t) = self.transitions.get_mut(i) {
+                            t.name = Some(raw.text.trim().to_string());
+                        }
+                    }
+                    (Field::InitialMarking, Owner::Place(i)) => {
+                        if let Some(p) = self.places.get_mut(i) {
+                            p.initial = Some(raw);
+                        }
+                    }
+                    (Field::Capacity, Owner::Place(i)) => {
+                        if let Some(p) = self.places.get_mut(i) {
+                            p.capacity = Some(raw);
+                        }
+                    }
+                    (Field::Inscription, Owner::Arc(i)) => {
+                        if let Some(a) = self.arcs.get_mut(i) {
+                            a.inscription = Some(raw);
+                        }
+                    }
+                    _ => {}
+                }
+            }
+        }
+        if self.our_tool == Some(depth) {
+            self.our_tool = None;
+        }
+        if self.owner().is_some_and(|(_, d)| d == depth) {
+            self.owners.pop();
+        }
+    }
+
+    fn push_text(&mut self, s: &str) {
+        if let Some((_, raw)) = self.collecting.as_mut() {
+            raw.text.push_str(s);
+        }
+    }
+
+    fn run(mut self) -> Result<Net, PnmlError> {
+        loop {
+            let pos = self.reader.buffer_position();
+            let line = self.lines.line(pos);
+            let event = self
+                .reader
+                .read_event()
+                .map_err(|e| self.xml_error(e.to_string()))?;
+            match event {
+                Event::Start(e) => self.start(&e, line)?,
+                Event::Empty(e) => {
+                    self.start(&e, line)?;
+                    self.end();
+                }
+                Event::End(_) => self.end(),
+                Event::Text(t) => {
+                    let s = t
+                        .decode()
+                        .map_err(|e| self.xml_error(e.to_string()))?
+                        .into_owned();
+                    if self.stack.is_empty() && !s.trim().is_empty() {
+                        return Err(PnmlError::Xml {
+                            line,
+                            message: "text outside the root element".to_string(),
+                        });
+                    }
+                    self.push_text(&s);
+                }
+                Event::CData(t) => {
+                    let s = t
+                        .decode()
+                        .map_err(|e| self.xml_error(e.to_string()))?
+                        .into_owned();
+                    self.push_text(&s);
+                }
+                Event::GeneralRef(r) => {
+                    let resolved = if r.is_char_ref() {
+                        r.resolve_char_ref()
+                            .map_err(|e| self.xml_error(e.to_string()))?
+                            .map(String::from)
+                    } else {
+                        let name = r.decode().map_err(|e| self.xml_error(e.to_string()))?;
+                        resolve_predefined_entity(&name).map(str::to_string)
+                    };
+                    match resolved {
+                        Some(s) => self.push_text(&s),
+                        None => {
+                            return Err(PnmlError::Xml {
+                                line,
+                                message: "unknown entity reference".to_string(),
+                            })
+                        }
+                    }
+                }
+                Event::Eof => {
+                    if let Some(open) = self.stack.last() {
+                        return Err(PnmlError::Xml {
+                            line,
+                            message: format!("document ends inside <{open}>"),
+                        });
+                    }
+                    if !self.net_seen {
+                        return Err(PnmlError::NoNet { line });
+                    }
+                    break;
+                }
+                Event::Comment(_) | Event::Decl(_) | Event::PI(_) | Event::DocType(_) => {}
+            }
+        }
+        self.build()
+    }
+
+    fn build(self) -> Result<Net, PnmlError> {
+        let mut net = Net::new();
+        if let Some(id) = &self.net_id {
+            net.set_id(id.clone());
+        }
+        net.set_name(self.net_name.clone());
+        let mut kinds: HashMap<&str, Kind> = HashMap::new();
+        for p in &self.places {
+            let initial = match &p.initial {
+                Some(raw) => parse_number("initialMarking", &p.id, raw)?,
+                None => 0,
+            };
+            let capacity = match &p.capacity {
+                Some(raw) => Some(parse_number("capacity", &p.id, raw)?),
+                None => None,
+            };
+            let pid = net
+                .add_place(&p.id, initial)
+                .map_err(|_| PnmlError::DuplicateId {
+                    element: "place",
+                    id: p.id.clone(),
+                    line: p.line,
+                    first_line: p.line,
+                })?;
+            if let Some(name) = p.name.as_ref().filter(|n| **n != p.id) {
+                let _ = net.set_place_name(pid, name.clone());
+            }
+            if let Some(cap) = capacity {
+                net.set_place_capacity(pid, Some(cap)).map_err(|_| {
+                    PnmlError::InitialExceedsCapacity {
+                        place: p.id.clone(),
+                        tokens: initial,
+                        capacity: cap,
+                        line: p.line,
+                    }
+                })?;
+            }
+            kinds.insert(&p.id, Kind::Place(pid));
+        }
+        for t in &self.transitions {
+            let tid = net
+                .add_transition(&t.id)
+                .map_err(|_| PnmlError::DuplicateId {
+                    element: "transition",
+                    id: t.id.clone(),
+                    line: t.line,
+                    first_line: t.line,
+                })?;
+            if let Some(name) = t.name.as_ref().filter(|n| **n != t.id) {
+                let _ = net.set_transition_name(tid, name.clone());
+            }
+            kinds.insert(&t.id, Kind::Transition(tid));
+        }
+        let mut seen_pairs: HashSet<(&str, &str)> = HashSet::new();
+        for a in &self.arcs {
+            let source =
+                kinds
+                    .get(a.source.as_str())
+                    .copied()
+                    .ok_or_else(|| PnmlError::UnknownNode {
+                        arc: a.id.clone(),
+                        end: "source",
+                        node: a.source.clone(),
+                        line: a.line,
+                    })?;
+            let target =
+                kinds
+                    .get(a.target.as_str())
+                    .copied()
+                    .ok_or_else(|| PnmlError::UnknownNode {
+                        arc: a.id.clone(),
+                        end: "target",
+                        node: a.target.clone(),
+                        line: a.line,
+                    })?;
+            let weight = match &a.inscription {
+                Some(raw) => {
+                    let w = parse_number("inscription", &a.id, raw)?;
+                    if w == 0 {
+                        return Err(PnmlError::ZeroWeight {
+                            arc: a.id.clone(),
+                            line: raw.line,
+                        });
+                    }
+                    w
+                }
+                None => 1,
+            };
+            if !seen_pairs.insert((a.source.as_str(), a.target.as_str())) {
+                return Err(PnmlError::DuplicateArc {
+                    arc: a.id.clone(),
+                    source_id: a.source.clone(),
+                    target_id: a.target.clone(),
+                    line: a.line,
+                });
+            }
+            let same = |kind| PnmlError::ArcSameKind {
+                arc: a.id.clone(),
+                kind,
+                source_id: a.source.clone(),
+                target_id: a.target.clone(),
+                line: a.line,
+            };
+            let result = match (source, target) {
+                (Kind::Place(p), Kind::Transition(t)) => net.add_arc_in(p, t, weight),
+                (Kind::Transition(t), Kind::Place(p)) => net.add_arc_out(t, p, weight),
+                (Kind::Place(_), Kind::Place(_)) => return Err(same("place")),
+                (Kind::Transition(_), Kind::Transition(_)) => return Err(same("transition")),
+            };
+            result.map_err(|_| PnmlError::DuplicateArc {
+                arc: a.id.clone(),
+                source_id: a.source.clone(),
+                target_id: a.target.clone(),
+                line: a.line,
+            })?;
+        }
+        Ok(net)
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+enum Kind {
+    Place(PlaceId),
+    Transition(TransitionId),
+}
+
+impl Net {
+    /// Read a P/T net from PNML text. Names equal to their id are treated as
+    /// absent (export writes the id as the name of unnamed nodes, for tools that
+    /// label by name).
+    ///
+    /// ```
+    /// use petri::{Net, PnmlError};
+    /// let err = Net::from_pnml("<pnml>\n<net id=\"n\">\n<place/>\n</net></pnml>").unwrap_err();
+    /// assert_eq!(err, PnmlError::MissingAttribute { element: "place", attribute: "id", line: 3 });
+    /// ```
+    pub fn from_pnml(xml: &str) -> Result<Net, PnmlError> {
+        Parser::new(xml).run()
+    }
+
+    /// Write the net as PNML (P/T net type of the 2009 grammar, one page), with
+    /// its initial marking. Every node gets a `<name>` (its id when it has none),
+    /// and every arc an explicit `<inscription>`, so tools such as pm4py label
+    /// transitions and read weights without relying on defaults.
+    pub fn to_pnml(&self) -> String {
+        let mut taken: HashSet<String> = self
+            .places()
+            .map(|(_, p)| p.id().to_string())
+            .chain(self.transitions().map(|(_, t)| t.id().to_string()))
+            .collect();
+        let mut fresh = |base: String| {
+            let mut id = base;
+            while taken.contains(&id) {
+                id.push('_');
+            }
+            taken.insert(id.clone());
+            id
+        };
+        let mut s = String::new();
+        s.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+        s.push_str("<pnml xmlns=\"http://www.pnml.org/version-2009/grammar/pnml\">\n");
+        s.push_str(&format!(
+            "  <net id=\"{}\" type=\"{}\">\n",
+            escape(self.id()),
+            PTNET_TYPE
+        ));
+        if let Some(name) = self.name() {
+            s.push_str(&format!(
+                "    <name>\n      <text>{}</text>\n    </name>\n",
+                escape(name)
+            ));
+        }
+        let page = fresh("page0".to_string());
+        s.push_str(&format!("    <page id=\"{}\">\n", escape(&page)));
+        for (_, p) in self.places() {
+            s.push_str(&format!("      <place id=\"{}\">\n", escape(p.id())));
+            s.push_str(&format!(
+                "        <name>\n          <text>{}</text>\n        </name>\n",
+                escape(p.label())
+            ));
+            if p.initial_tokens() > 0 {
+                s.push_str(&format!(
+                    "        <initialMarking>\n          <text>{}</text>\n        </initialMarking>\n",
+                    p.initial_tokens()
+                ));
+            }
+            if let Some(cap) = p.capacity() {
+                s.push_str(&format!(
+                    "        <toolspecific tool=\"{TOOL_NAME}\" version=\"0.1\">\n          <capacity>{cap}</capacity>\n        </toolspecific>\n"
+                ));
+            }
+            s.push_str("      </place>\n");
+        }
+        for (_, t) in self.transitions() {
+            s.push_str(&format!("      <transition id=\"{}\">\n", escape(t.id())));
+            s.push_str(&format!(
+                "        <name>\n          <text>{}</text>\n        </name>\n",
+                escape(t.label())
+            ));
+            s.push_str("      </transition>\n");
+        }
+        for (k, arc) in self.arcs().into_iter().enumerate() {
+            let (Some(p), Some(t)) = (self.place(arc.place), self.transition(arc.transition))
+            else {
+                continue;
+            };
+            let (source, target) = match arc.direction {
+                ArcDirection::Input => (p.id(), t.id()),
+                ArcDirection::Output => (t.id(), p.id()),
+            };
+            let id = fresh(format!("arc{k}"));
+            s.push_str(&format!(
+                "      <arc id=\"{}\" source=\"{}\" target=\"{}\">\n        <inscription>\n          <text>{}</text>\n        </inscription>\n      </arc>\n",
+                escape(&id),
+                escape(source),
+                escape(target),
+                arc.weight
+            ));
+        }
+        s.push_str("    </page>\n  </net>\n</pnml>\n");
+        s
+    }
+}
