@@ -19,7 +19,7 @@ fn lot_net() -> Result<Net, petri::NetError> {
         }
     }
     let at = |r: usize, c: usize| cell.get(r * COLS + c).copied();
-    let mut link = |net: &mut Net, name: String, a, b| -> Result<(), petri::NetError> {
+    let link = |net: &mut Net, name: String, a, b| -> Result<(), petri::NetError> {
         let t = net.add_transition(&name)?;
         net.add_arc_in(a, t, 1)?;
         net.add_arc_out(t, b, 1)
