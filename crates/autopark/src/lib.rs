@@ -9,8 +9,11 @@
 #![warn(missing_docs)]
 
 pub mod angle;
+pub mod arcs;
 pub mod controller;
 pub mod geometry;
 pub mod path;
 pub mod quintic;
+pub mod scenario;
+pub mod space;
 pub mod vehicle;

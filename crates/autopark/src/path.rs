@@ -110,6 +110,25 @@ impl Segment {
         Segment { gear, points }
     }
 
+    /// The same piece driven the other way: samples reversed, gear flipped. Curvature is
+    /// along the heading, so it keeps its sign.
+    pub fn reversed(&self) -> Segment {
+        let total = self.length_m();
+        Segment {
+            gear: self.gear.flip(),
+            points: self
+                .points
+                .iter()
+                .rev()
+                .map(|p| PathPoint {
+                    pose: p.pose,
+                    kappa: p.kappa,
+                    s: total - p.s,
+                })
+                .collect(),
+        }
+    }
+
     /// Largest |curvature| over the samples.
     pub fn max_abs_kappa(&self) -> f64 {
         self.points.iter().fold(0.0, |m, p| m.max(p.kappa.abs()))
@@ -213,6 +232,12 @@ impl Path {
     /// Last pose of the path.
     pub fn end(&self) -> Option<Pose> {
         self.segments.last().and_then(Segment::end)
+    }
+    /// The same path driven backwards, from its end to its start.
+    pub fn reversed(&self) -> Path {
+        Path {
+            segments: self.segments.iter().rev().map(Segment::reversed).collect(),
+        }
     }
     /// Appends another path's segments.
     pub fn extend(&mut self, other: Path) {

@@ -1,0 +1,35 @@
+//! The arcs family enters standard 6.5 m spaces between parked cars.
+
+use autopark::arcs::ArcsPlanner;
+use autopark::geometry::{check_path, Margins};
+use autopark::scenario::Scenario;
+use autopark::vehicle::Pose;
+
+fn load(name: &str) -> Scenario {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios")
+        .join(name);
+    Scenario::load(&path).unwrap()
+}
+
+#[test]
+fn arcs_enter_the_single_space_between_parked_cars() {
+    let sc = load("paper-single-space.toml");
+    let world = sc.world();
+    let space = sc.space("S2").unwrap();
+    let planner = ArcsPlanner::new(&sc.vehicle, &world, &sc.margins, space);
+    let start = space.local_to_world(&sc.vehicle, Pose::new(9.0, 2.9, 0.0));
+    let path = planner.plan(&world, start, space).unwrap();
+    check_path(&sc.vehicle, &world, &sc.margins, &path).unwrap();
+    check_path(&sc.vehicle, &world, &Margins::ZERO, &path).unwrap();
+    assert!(path.max_abs_kappa() <= sc.vehicle.kappa_max() + 1e-9);
+    let end = path.end().unwrap();
+    let goal = space.goal_pose(&sc.vehicle);
+    assert!((end.position() - goal.position()).length() < 1e-6);
+    println!(
+        "gear changes {} length {:.2} moves {}",
+        path.gear_changes(),
+        path.length_m(),
+        planner.in_space_moves()
+    );
+}
