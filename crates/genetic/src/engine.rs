@@ -109,7 +109,8 @@ impl<S: SearchSpace> Ga<S> {
     ///
     /// Elites keep their raw value and are not re-evaluated, so `evaluate` should
     /// be a function of the genome and context only. `score` must return one
-    /// finite, non-negative value per individual.
+    /// finite, non-negative value per individual; it runs on one thread, once per
+    /// generation, in generation order.
     ///
     /// ```
     /// use genetic::{Bounds, Ga, GaConfig, RealSpace};
@@ -135,6 +136,23 @@ impl<S: SearchSpace> Ga<S> {
     where
         R: Clone + Send + Sync,
         E: Fn(&S::Genome, &EvalContext) -> R + Sync,
+        Sc: FnMut(&[R]) -> Vec<f64> + Send,
+    {
+        // Run the whole loop on a rayon worker (the current one if called inside a
+        // pool): each generation's parallel evaluation is then a cheap local
+        // fork instead of a cross-thread injection, which alone cost ~15 us per
+        // generation in the benchmark.
+        rayon::scope(|_| self.generations(&evaluate, &mut score))
+    }
+
+    fn generations<R, E, Sc>(
+        &self,
+        evaluate: &E,
+        score: &mut Sc,
+    ) -> Result<GaOutcome<S::Genome, R>, GaError>
+    where
+        R: Clone + Send + Sync,
+        E: Fn(&S::Genome, &EvalContext) -> R + Sync,
         Sc: FnMut(&[R]) -> Vec<f64>,
     {
         let cfg = &self.config;
@@ -145,9 +163,9 @@ impl<S: SearchSpace> Ga<S> {
         while genomes.len() < n {
             genomes.push(self.space.random_genome(&mut rng));
         }
-        let mut raws = self.evaluate_all(&genomes, 0, 0, &evaluate);
+        let mut raws = self.evaluate_all(&genomes, 0, 0, evaluate);
         let mut evaluations = n;
-        let mut fitness = checked_scores(&mut score, &raws, 0)?;
+        let mut fitness = checked_scores(score, &raws, 0)?;
 
         let mut history = vec![stats(0, &genomes, &raws, &fitness)?];
         let mut best_so_far = history.first().map_or(f64::NEG_INFINITY, |s| s.best);
@@ -181,11 +199,11 @@ impl<S: SearchSpace> Ga<S> {
                 .filter_map(|&i| raws.get(i).cloned())
                 .collect();
             let children = next.get(elites.len()..).unwrap_or_default();
-            next_raws.extend(self.evaluate_all(children, generation, elites.len(), &evaluate));
+            next_raws.extend(self.evaluate_all(children, generation, elites.len(), evaluate));
             evaluations += children.len();
             genomes = next;
             raws = next_raws;
-            fitness = checked_scores(&mut score, &raws, generation)?;
+            fitness = checked_scores(score, &raws, generation)?;
             history.push(stats(generation, &genomes, &raws, &fitness)?);
         };
 
