@@ -29,8 +29,10 @@ pub struct GaConfig {
     pub selection: Selection,
     /// Stop as soon as a generation's best fitness reaches this value.
     pub target_fitness: Option<f64>,
-    /// Stop when the best fitness has not strictly improved for this many
-    /// generations.
+    /// Stop when the generation's best fitness has not strictly exceeded the
+    /// best seen so far for this many generations. With population-normalised
+    /// scores the best fitness can fall as the population converges, so this
+    /// then measures relative, not absolute, progress.
     pub stagnation: Option<usize>,
     /// Seed of the run: the same seed gives the same run, bit for bit.
     pub seed: u64,

@@ -13,7 +13,8 @@
 //!   for exact tests;
 //! - fitness: a plain closure ([`Ga::run`]) or a per-individual raw evaluation
 //!   plus a population-level scoring ([`Ga::run_scored`]) for fitnesses
-//!   normalised by population maxima (the paper's Eq. 11);
+//!   normalised by population maxima (the paper's Eq. 11, ready-made as
+//!   [`NormalisedCost`]);
 //! - reproducibility: the same [`GaConfig::seed`] gives the same
 //!   [`GaOutcome`] on any number of rayon threads.
 //!
@@ -43,6 +44,7 @@ mod engine;
 mod error;
 mod gray;
 mod mutation;
+mod normalised;
 mod outcome;
 mod real;
 mod seed;
@@ -59,6 +61,7 @@ pub use engine::{EvalContext, Ga};
 pub use error::GaError;
 pub use gray::{gray_decode, gray_encode};
 pub use mutation::{bit_flip, gaussian, gaussian_step, standard_normal};
+pub use normalised::NormalisedCost;
 pub use outcome::{GaOutcome, GenerationStats, Individual, StopReason};
 pub use real::Bounds;
 pub use seed::{individual_seed, splitmix64};

@@ -267,3 +267,30 @@ fn full_tournament_without_variation_clones_the_best() -> Result<(), GaError> {
     assert_eq!(out.history[1].worst, out.history[0].best);
     Ok(())
 }
+
+/// Eq. 11-style scoring through `NormalisedCost`: minimise (x, y) on [0, 10]^2
+/// subject to x + y >= 2 (infeasible -> `None` -> fitness 0). Every feasible
+/// point has x + y >= 2 and the cost falls towards the constraint line, so the
+/// final best must be feasible and close to it.
+#[test]
+fn normalised_cost_with_infeasible_individuals() -> Result<(), GaError> {
+    let scorer = genetic::NormalisedCost::new(vec![1.0, 1.0])?;
+    let space = RealSpace::new(vec![Bounds::new(0.0, 10.0)?; 2])?;
+    let ga = Ga::new(
+        space,
+        GaConfig {
+            generations: 80,
+            mutation_rate: 0.2,
+            seed: 8,
+            ..GaConfig::default()
+        },
+    )?;
+    let out = ga.run_scored(
+        |g: &Vec<f64>, _| (g[0] + g[1] >= 2.0).then(|| g.clone()),
+        |raw: &[Option<Vec<f64>>]| scorer.score(raw),
+    )?;
+    let best = out.best.raw.as_ref().ok_or(GaError::EmptyPopulation)?;
+    let sum = best[0] + best[1];
+    assert!((2.0..2.5).contains(&sum), "best {best:?}");
+    Ok(())
+}
