@@ -343,6 +343,15 @@ impl<'a> Parser<'a> {
         self.owners.last().copied()
     }
 
+    /// Nodes are direct children of `<net>` or of a `<page>` in it; elsewhere
+    /// (e.g. pm4py's `<finalmarkings><marking><place idref>`) the same names mean
+    /// something else and are ignored.
+    fn at_node_level(&self) -> bool {
+        self.net_seen
+            && self.owner().is_some_and(|(o, _)| o == Owner::Net)
+            && matches!(self.stack.last().map(String::as_str), Some("net" | "page"))
+    }
+
     fn start(&mut self, e: &BytesStart<'_>, line: usize) -> Result<(), PnmlError> {
         let name = String::from_utf8_lossy(e.local_name().as_ref()).into_owned();
         let depth = self.stack.len();
@@ -365,7 +374,7 @@ impl<'a> Parser<'a> {
                 self.net_id = Some(id);
                 self.owners.push((Owner::Net, depth));
             }
-            "place" if self.net_seen && self.owner().is_some_and(|(o, _)| o == Owner::Net) => {
+            "place" if self.at_node_level() => {
                 let id = self.required_id(e, "place", "id", line)?;
                 self.claim("place", &id, line)?;
                 self.places.push(RawPlace {
@@ -376,7 +385,7 @@ impl<'a> Parser<'a> {
                 self.owners
                     .push((Owner::Place(self.places.len() - 1), depth));
             }
-            "transition" if self.net_seen && self.owner().is_some_and(|(o, _)| o == Owner::Net) => {
+            "transition" if self.at_node_level() => {
                 let id = self.required_id(e, "transition", "id", line)?;
                 self.claim("transition", &id, line)?;
                 self.transitions.push(RawTransition {
@@ -387,7 +396,7 @@ impl<'a> Parser<'a> {
                 self.owners
                     .push((Owner::Transition(self.transitions.len() - 1), depth));
             }
-            "arc" if self.net_seen && self.owner().is_some_and(|(o, _)| o == Owner::Net) => {
+            "arc" if self.at_node_level() => {
                 let id = self.required_id(e, "arc", "id", line)?;
                 let source = self.required_id(e, "arc", "source", line)?;
                 let target = self.required_id(e, "arc", "target", line)?;

@@ -208,7 +208,10 @@ proptest! {
             prop_assert_eq!(got, oracle);
             let shortest = g.shortest_sequence(target).value;
             if let (Some(s), Some(first)) = (shortest, found.value.first()) {
-                prop_assert!(s.len() <= first.len());
+                // A shortest sequence is simple and stops at its first target, so
+                // the first of the sorted simple ones is it (same length, and the
+                // lexicographically first transitions).
+                prop_assert_eq!(&s.transitions, &first.transitions);
                 let sigma: Vec<i64> = s.parikh(net.transition_count()).iter().map(|&n| i64::from(n)).collect();
                 let delta = w.mul_vec(&sigma).unwrap();
                 let reached: Vec<i64> = g.marking(s.end()).unwrap().as_slice().iter().map(|&n| i64::from(n)).collect();

@@ -72,6 +72,37 @@ fn imports_a_hand_written_document_with_pages_and_defaults() {
     assert_eq!(net.post_weight(b, t), 1); // no inscription: weight 1
 }
 
+#[test]
+fn imports_pm4py_style_output_ignoring_final_markings() {
+    // The shape pm4py 2.7 writes: core-model type, arcs without inscription, an
+    // invisible-transition <toolspecific>, and a <finalmarkings> block whose
+    // <place idref> elements are not places.
+    let xml = r#"<?xml version='1.0' encoding='UTF-8'?>
+<pnml>
+  <net id="n" type="http://www.pnml.org/version-2009/grammar/pnmlcoremodel">
+    <name><text>n</text></name>
+    <page id="n0">
+      <place id="a"><name><text>a</text></name>
+        <initialMarking><text>1</text></initialMarking></place>
+      <place id="b"><name><text>b</text></name></place>
+      <transition id="t"><name><text>t</text></name>
+        <toolspecific tool="ProM" version="6.4" activity="$invisible$"/></transition>
+      <arc id="1" source="a" target="t"/>
+      <arc id="2" source="t" target="b"><inscription><text>3</text></inscription></arc>
+    </page>
+    <finalmarkings><marking><place idref="b"><text>1</text></place></marking></finalmarkings>
+  </net>
+</pnml>"#;
+    let net = Net::from_pnml(xml).unwrap();
+    assert_eq!(net.place_count(), 2);
+    assert_eq!(net.transition_count(), 1);
+    let t = net.transition_id("t").unwrap();
+    assert_eq!(net.post_weight(net.place_id("b").unwrap(), t), 3);
+    assert_eq!(net.initial_marking().as_slice(), &[1, 0]);
+    // Names equal to ids are not kept as separate names.
+    assert_eq!(net.transition(t).unwrap().name(), None);
+}
+
 fn doc(body: &str) -> String {
     // Line 1: <pnml>, line 2: <net>, body starts on line 3.
     format!(
