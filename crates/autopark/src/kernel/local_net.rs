@@ -98,7 +98,10 @@ impl std::fmt::Display for ManoeuvreKind {
 }
 
 /// One cell of the 3 x 3 grid: row and column in 1..=3, `P(3 (row-1) + col)`.
+///
+/// Serialised as its number 1..=9, so a file cannot name a cell outside the grid.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(try_from = "u8", into = "u8")]
 pub struct Region {
     row: u8,
     col: u8,
@@ -160,6 +163,20 @@ impl Region {
     /// All nine regions, P1..P9.
     pub fn all() -> impl Iterator<Item = Region> {
         (1..=9).filter_map(Region::from_number)
+    }
+}
+
+impl TryFrom<u8> for Region {
+    type Error = String;
+    fn try_from(number: u8) -> Result<Self, Self::Error> {
+        Region::from_number(number)
+            .ok_or_else(|| format!("region number {number} is outside P1..P9"))
+    }
+}
+
+impl From<Region> for u8 {
+    fn from(region: Region) -> u8 {
+        region.number()
     }
 }
 
@@ -486,6 +503,14 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn region_serialises_as_its_number_and_rejects_others() {
+        assert_eq!(serde_json::to_string(&p(8)).unwrap(), "8");
+        assert_eq!(serde_json::from_str::<Region>("5").unwrap(), Region::READY);
+        assert!(serde_json::from_str::<Region>("0").is_err());
+        assert!(serde_json::from_str::<Region>("10").is_err());
     }
 
     #[test]
