@@ -109,6 +109,14 @@ fn unbounded_net_stops_at_the_bound_and_says_so() {
     let dead = g.dead_transitions(&net);
     assert_eq!(dead.value, vec![never]);
     assert!(!dead.exact);
+    // p = 5 is 5 firings away, well inside the explored depth: exact even though
+    // the graph is truncated. p = 100 lies beyond it: not found, and not exact.
+    let near = g.shortest_sequence(|m: &Marking| m.tokens(p) == 5);
+    assert!(near.exact);
+    assert_eq!(near.value.unwrap().transitions, vec![produce; 5]);
+    let far = g.shortest_sequence(|m: &Marking| m.tokens(p) == 100);
+    assert!(far.value.is_none() && !far.exact);
+    assert!(!g.simple_sequences(|m: &Marking| m.tokens(p) == 5, 10).exact);
     assert_eq!(
         net.reachability(&net.initial_marking(), 0).unwrap_err(),
         SearchError::ZeroBound
