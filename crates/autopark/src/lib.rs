@@ -11,9 +11,12 @@
 pub mod angle;
 pub mod arcs;
 pub mod controller;
+pub mod feasibility;
 pub mod geometry;
+pub mod kernel;
 pub mod path;
 pub mod quintic;
+pub mod regions;
 pub mod scenario;
 pub mod space;
 pub mod vehicle;

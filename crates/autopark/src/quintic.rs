@@ -120,6 +120,19 @@ impl Quintic {
         Segment::from_samples(self.gear(), samples)
     }
 
+    /// Like [`Self::segment`] for a space whose aisle is on its right: the path is
+    /// designed in the mirrored frame (y -> -y) and mapped to the world.
+    pub fn segment_mirrored(&self, goal: &Pose, spacing_m: f64) -> Segment {
+        let approx_len = self.length_m();
+        let n = ((approx_len / spacing_m.max(1e-3)).ceil() as usize).max(2);
+        let samples = (0..=n).map(|i| {
+            let x = self.x_e * (1.0 - i as f64 / n as f64);
+            let local = Pose::new(x, -self.y(x), -self.dy(x).atan());
+            (local.to_world(goal), -self.kappa(x))
+        });
+        Segment::from_samples(self.gear(), samples)
+    }
+
     /// The quintic that joins `start` to `goal` when both have the same heading (within
     /// `heading_tol_rad`), or `None` when they do not or the start is level with the goal.
     pub fn connecting(start: &Pose, goal: &Pose, heading_tol_rad: f64) -> Option<Quintic> {
