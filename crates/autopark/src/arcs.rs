@@ -145,7 +145,7 @@ impl ArcsPlanner {
         let k = self.vehicle.kappa_max();
         let e = space.world_to_local(&self.vehicle, exit);
         let a = e.theta;
-        if start_local.theta.abs() > 1e-3 || a < -1e-9 {
+        if start_local.theta.abs() > 1e-3 || a < -1e-9 || a > MAX_PULL_OUT_RAD {
             return None;
         }
         let need = start_local.y - e.y;
@@ -162,6 +162,9 @@ impl ArcsPlanner {
             let gain = r * (a.cos() + 1.0 - 2.0 * b.cos());
             (b, (need - gain) / b.sin())
         };
+        if !(line.is_finite() && line < 1e3) {
+            return None;
+        }
         let x_end = e.x + r * (b.sin() - a.sin()) + line * b.cos() + r * b.sin();
         if start_local.x < x_end - 1e-9 {
             return None;

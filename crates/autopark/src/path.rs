@@ -80,8 +80,10 @@ impl Segment {
     /// A circular arc (or a straight line when `kappa == 0`) of arc length `length_m` from
     /// `start`, sampled at most `spacing_m` apart. Exact: every sample lies on the arc.
     pub fn arc(start: Pose, kappa: f64, length_m: f64, gear: Gear, spacing_m: f64) -> Segment {
-        let length = length_m.max(0.0);
-        let n = ((length / spacing_m.max(1e-3)).ceil() as usize).max(1);
+        // A non-finite length or spacing gives an empty arc rather than a huge allocation.
+        let length = if length_m.is_finite() { length_m.max(0.0) } else { 0.0 };
+        let spacing = if spacing_m.is_finite() { spacing_m.max(1e-3) } else { 1.0 };
+        let n = ((length / spacing).ceil() as usize).clamp(1, 1_000_000);
         let mut points = Vec::with_capacity(n + 1);
         for i in 0..=n {
             let s = length * i as f64 / n as f64;
