@@ -1,0 +1,125 @@
+//! Joining two poses that share a heading: the paper's trajectory1 (an Eq. 6 quintic when
+//! it respects kappa_max) or trajectory1 + trajectory2 (the quintic at the sharpest
+//! feasible length, then a straight line).
+
+use crate::path::{Gear, Segment};
+use crate::quintic::Quintic;
+use crate::vehicle::Pose;
+use serde::{Deserialize, Serialize};
+
+/// Sample spacing of joined paths, metres.
+pub const SPACING_M: f64 = 0.05;
+
+/// Why two poses cannot be joined this way.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum ConnectError {
+    /// The headings differ; a quintic joins poses of one heading only.
+    Heading {
+        /// Heading difference, radians.
+        diff_rad: f64,
+    },
+    /// The lateral offset needs more curvature than allowed over the distance available.
+    Curvature {
+        /// Longitudinal distance available, metres.
+        available_m: f64,
+        /// Shortest quintic for the offset, metres.
+        needed_m: f64,
+    },
+}
+
+impl std::fmt::Display for ConnectError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ConnectError::Heading { diff_rad } => {
+                write!(f, "headings differ by {:.1} deg", diff_rad.to_degrees())
+            }
+            ConnectError::Curvature { available_m, needed_m } => write!(
+                f,
+                "curvature: the lateral shift needs {needed_m:.2} m but only {available_m:.2} m are available"
+            ),
+        }
+    }
+}
+
+/// Joins `from` to `to` (same heading within 1e-6 rad): a single quintic if it is within
+/// `kappa_max`, else the shortest feasible quintic followed by a straight line. The gear
+/// follows from whether `to` lies ahead of or behind `from`. Returns no segment when the
+/// poses coincide.
+pub fn join(from: Pose, to: Pose, kappa_max: f64) -> Result<Vec<Segment>, ConnectError> {
+    let local = from.to_local(&to); // `from` in the frame of `to`
+    if local.theta.abs() > 1e-6 {
+        return Err(ConnectError::Heading {
+            diff_rad: local.theta,
+        });
+    }
+    let (x, y) = (local.x, local.y);
+    if x.abs() < 1e-9 && y.abs() < 1e-9 {
+        return Ok(Vec::new());
+    }
+    if y.abs() < 1e-9 {
+        let gear = if x < 0.0 {
+            Gear::Forward
+        } else {
+            Gear::Reverse
+        };
+        return Ok(vec![Segment::line(from, x.abs(), gear, SPACING_M)]);
+    }
+    let q = Quintic { x_e: x, y_e: y };
+    if q.is_feasible(kappa_max) {
+        return Ok(vec![q.segment(&to, SPACING_M)]);
+    }
+    let need = Quintic::min_length_for_offset(y, kappa_max);
+    if need > x.abs() {
+        return Err(ConnectError::Curvature {
+            available_m: x.abs(),
+            needed_m: need,
+        });
+    }
+    // Shift laterally first (the sharpest feasible quintic), then run straight to `to`.
+    let sign = x.signum();
+    let mid = Pose::new(sign * (x.abs() - need), 0.0, 0.0).to_world(&to);
+    let q = Quintic {
+        x_e: sign * need,
+        y_e: y,
+    };
+    let curve = q.segment(&mid, SPACING_M);
+    let gear = curve.gear;
+    let line = Segment::line(mid, x.abs() - need, gear, SPACING_M);
+    Ok(vec![curve, line])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn short_offsets_take_a_line_after_the_curve() {
+        let k = 1.0 / 2.755;
+        let from = Pose::new(0.0, 0.0, 0.0);
+        let to = Pose::new(20.0, 2.0, 0.0);
+        let segs = join(from, to, k).unwrap();
+        // A single quintic over 20 m for 2 m is feasible.
+        assert_eq!(segs.len(), 1);
+        assert_eq!(segs[0].gear, Gear::Forward);
+        let end = segs[0].end().unwrap();
+        assert!((end.x - 20.0).abs() < 1e-9 && (end.y - 2.0).abs() < 1e-9);
+        // 4 m over 6 m is not: the sharpest quintic then a line, or an error if too short.
+        let segs = join(from, Pose::new(12.0, 4.0, 0.0), k).unwrap();
+        assert!(segs.iter().all(|s| s.max_abs_kappa() <= k + 1e-9));
+        let end = segs.last().unwrap().end().unwrap();
+        assert!((end.x - 12.0).abs() < 1e-9 && (end.y - 4.0).abs() < 1e-9);
+        assert!(matches!(
+            join(from, Pose::new(3.0, 4.0, 0.0), k),
+            Err(ConnectError::Curvature { .. })
+        ));
+        assert!(matches!(
+            join(from, Pose::new(3.0, 4.0, 0.3), k),
+            Err(ConnectError::Heading { .. })
+        ));
+        // Behind: reverse.
+        assert_eq!(
+            join(from, Pose::new(-5.0, 0.0, 0.0), k).unwrap()[0].gear,
+            Gear::Reverse
+        );
+    }
+}

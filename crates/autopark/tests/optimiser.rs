@@ -1,0 +1,51 @@
+//! The GA path optimiser on the shipped lot.
+
+use autopark::geometry::{check_path, Margins};
+use autopark::optimiser::{space_caches, Optimiser, OptimiserConfig, RouteSpec};
+use autopark::scenario::Scenario;
+
+fn load(name: &str) -> Scenario {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios")
+        .join(name);
+    Scenario::load(&path).unwrap()
+}
+
+fn direct_routes(sc: &Scenario) -> Vec<RouteSpec> {
+    sc.spaces
+        .iter()
+        .filter(|s| !s.occupied)
+        .map(|s| RouteSpec {
+            space: s.id.clone(),
+            transitions: vec![],
+            waypoints: vec![],
+        })
+        .collect()
+}
+
+#[test]
+fn plans_a_collision_free_path_to_a_free_space() {
+    let sc = load("paper-lot.toml");
+    let world = sc.world();
+    let caches = space_caches(&sc);
+    let opt = Optimiser::new(&sc.vehicle, &sc.margins, &world, &caches);
+    let routes = direct_routes(&sc);
+    let t = std::time::Instant::now();
+    let plan = opt
+        .plan(sc.start, &routes, &OptimiserConfig::from_scenario(&sc))
+        .unwrap();
+    println!(
+        "plan {} in {:?}: D {:.2} Ng {} phi {:.2} fitness {:.3}",
+        plan.space,
+        t.elapsed(),
+        plan.objectives.length_m,
+        plan.objectives.gear_changes,
+        plan.objectives.steer_sum_rad,
+        plan.fitness
+    );
+    assert!(sc.space(&plan.space).is_some_and(|s| !s.occupied));
+    check_path(&sc.vehicle, &world, &sc.margins, &plan.path).unwrap();
+    check_path(&sc.vehicle, &world, &Margins::ZERO, &plan.path).unwrap();
+    assert!(plan.path.max_abs_kappa() <= sc.vehicle.kappa_max() + 1e-9);
+    assert_eq!(plan.history.len(), 50);
+}
