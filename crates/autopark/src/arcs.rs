@@ -145,7 +145,7 @@ impl ArcsPlanner {
         let k = self.vehicle.kappa_max();
         let e = space.world_to_local(&self.vehicle, exit);
         let a = e.theta;
-        if start_local.theta.abs() > 1e-3 || a < -1e-9 || a > MAX_PULL_OUT_RAD {
+        if start_local.theta.abs() > 1e-3 || !(-1e-9..=MAX_PULL_OUT_RAD).contains(&a) {
             return None;
         }
         let need = start_local.y - e.y;
