@@ -1,6 +1,7 @@
 //! `autopark`: plan, check, simulate and draw autonomous parking.
 
 mod check;
+mod net;
 mod paths;
 mod plot;
 mod regions;
@@ -24,6 +25,8 @@ enum Command {
     Regions(regions::Args),
     /// Draw the family of Eq. 6 reference paths (Fig. 2).
     Paths(paths::Args),
+    /// Build the decision kernel's Petri net (lot net, or --demo-case), export PNML/DOT and routes.
+    Net(net::Args),
 }
 
 fn main() {
@@ -32,6 +35,7 @@ fn main() {
         Command::Check(a) => check::run(a),
         Command::Regions(a) => regions::run(a),
         Command::Paths(a) => paths::run(a),
+        Command::Net(a) => net::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");
