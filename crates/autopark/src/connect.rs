@@ -41,6 +41,64 @@ impl std::fmt::Display for ConnectError {
     }
 }
 
+/// Largest heading difference [`join_from_any`] bends away with a start-slope quintic.
+pub const MAX_START_HEADING_RAD: f64 = 0.35;
+
+/// Like [`join`], but `from` may be turned from `to`'s heading by up to
+/// [`MAX_START_HEADING_RAD`]: the car that re-plans mid-aisle rarely has exactly the
+/// aisle's heading. The leg is the quintic `y = b3 s^3 + b4 s^4 + b5 s^5` (s = x / X) with
+/// slope `m = tan(dtheta)` and zero curvature at the start, and value, slope and curvature
+/// zero at the goal; with m = 0 it is Eq. 6 (b3 = 10Y - 4mX, b4 = 7mX - 15Y, b5 = 6Y - 3mX).
+pub fn join_from_any(from: Pose, to: Pose, kappa_max: f64) -> Result<Vec<Segment>, ConnectError> {
+    let local = from.to_local(&to);
+    if local.theta.abs() <= 1e-6 {
+        return join(from, to, kappa_max);
+    }
+    if local.theta.abs() > MAX_START_HEADING_RAD || local.x.abs() < 1e-6 {
+        return Err(ConnectError::Heading {
+            diff_rad: local.theta,
+        });
+    }
+    let (xx, yy, m) = (local.x, local.y, local.theta.tan());
+    let (b3, b4, b5) = (
+        10.0 * yy - 4.0 * m * xx,
+        7.0 * m * xx - 15.0 * yy,
+        6.0 * yy - 3.0 * m * xx,
+    );
+    let y = |x: f64| {
+        let s = x / xx;
+        s * s * s * (b3 + s * (b4 + s * b5))
+    };
+    let dy = |x: f64| {
+        let s = x / xx;
+        s * s * (3.0 * b3 + s * (4.0 * b4 + 5.0 * s * b5)) / xx
+    };
+    let d2y = |x: f64| {
+        let s = x / xx;
+        s * (6.0 * b3 + s * (12.0 * b4 + 20.0 * s * b5)) / (xx * xx)
+    };
+    let n = ((local.x.hypot(local.y) / SPACING_M).ceil() as usize).max(8);
+    let mut samples = Vec::with_capacity(n + 1);
+    for i in 0..=n {
+        let x = xx * (1.0 - i as f64 / n as f64);
+        let d = dy(x);
+        let kappa = d2y(x) / (1.0 + d * d).powf(1.5);
+        if kappa.abs() > kappa_max {
+            return Err(ConnectError::Curvature {
+                available_m: xx.abs(),
+                needed_m: f64::NAN,
+            });
+        }
+        samples.push((Pose::new(x, y(x), d.atan()).to_world(&to), kappa));
+    }
+    let gear = if xx > 0.0 {
+        Gear::Reverse
+    } else {
+        Gear::Forward
+    };
+    Ok(vec![Segment::from_samples(gear, samples)])
+}
+
 /// Joins `from` to `to` (same heading within 1e-6 rad): a single quintic if it is within
 /// `kappa_max`, else the shortest feasible quintic followed by a straight line. The gear
 /// follows from whether `to` lies ahead of or behind `from`. Returns no segment when the
@@ -121,5 +179,18 @@ mod tests {
             join(from, Pose::new(-5.0, 0.0, 0.0), k).unwrap()[0].gear,
             Gear::Reverse
         );
+    }
+
+    #[test]
+    fn start_slope_quintic_meets_both_ends() {
+        let k = 1.0 / 2.755;
+        let from = Pose::new(0.0, 0.0, 0.1);
+        let to = Pose::new(15.0, 1.0, 0.0);
+        let seg = join_from_any(from, to, k).unwrap().remove(0);
+        let (a, b) = (seg.start().unwrap(), seg.end().unwrap());
+        assert!((a.position() - from.position()).length() < 1e-9 && (a.theta - 0.1).abs() < 1e-9);
+        assert!((b.position() - to.position()).length() < 1e-9 && b.theta.abs() < 1e-9);
+        assert!(seg.points.first().unwrap().kappa.abs() < 1e-9);
+        assert!(seg.points.last().unwrap().kappa.abs() < 1e-9);
     }
 }

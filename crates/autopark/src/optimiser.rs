@@ -11,7 +11,7 @@
 //! Eq. 11: `fitness = 1 / (W1 D/D_max + W2 N_g/N_g,max + W3 sum|phi|/(sum|phi|)_max)`,
 //! maxima over the current population, by [`genetic::NormalisedCost`].
 
-use crate::connect::join;
+use crate::connect::{join, join_from_any};
 use crate::geometry::{check_path, Margins, World};
 use crate::path::Path;
 use crate::regions::{world_for_space, Grid, Manoeuvre};
@@ -287,7 +287,12 @@ impl<'a> Optimiser<'a> {
         let k = self.vehicle.kappa_max();
         let mut segments = Vec::new();
         for (leg, pair) in points.windows(2).enumerate() {
-            let segs = join(pair[0], pair[1], k).map_err(|e| Infeasible::Join {
+            let joined = if leg == 0 {
+                join_from_any(pair[0], pair[1], k)
+            } else {
+                join(pair[0], pair[1], k)
+            };
+            let segs = joined.map_err(|e| Infeasible::Join {
                 leg,
                 reason: e.to_string(),
             })?;

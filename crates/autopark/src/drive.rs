@@ -1,0 +1,197 @@
+//! Path tracking with curvature feed-forward and the two-stage fuzzy controller as the
+//! feedback.
+//!
+//! The reference paths are kinematically exact for Eq. 1, so the steering that drives a
+//! car lying on the path is known: `atan(l kappa)` at its projection. The fuzzy controller
+//! supplies the correction: its answer for the car toward the look-ahead goal, minus its
+//! answer for a car standing on the reference at the projection toward the same goal. On
+//! the path the correction is zero and the car follows the plan exactly, off the path the
+//! fuzzy rules pull it back. Pure fuzzy pursuit (see [`crate::controller::track_path`])
+//! lags on the short full-lock moves of the arcs family, which are shorter than the
+//! distance the closed loop needs to settle.
+
+use crate::angle::{heading_error, wrap_pi};
+use crate::controller::{
+    ControllerError, SegmentRun, StepRecord, TrackOptions, TrackRun, TwoStageController,
+};
+use crate::path::{Path, Segment};
+use crate::vehicle::{Pose, Vehicle};
+use glam::DVec2;
+
+/// Tracks `path` from `start` segment by segment, stopping at every gear change.
+pub fn track_path_ff(
+    ctrl: &mut TwoStageController,
+    vehicle: &Vehicle,
+    start: Pose,
+    path: &Path,
+    opts: &TrackOptions,
+) -> Result<TrackRun, ControllerError> {
+    let cruise = opts.drive.speed_mps.unwrap_or(vehicle.speed_mps);
+    if !(cruise.is_finite()
+        && cruise > 0.0
+        && opts.drive.dt_secs.is_finite()
+        && opts.drive.dt_secs > 0.0)
+    {
+        return Err(ControllerError::Invalid {
+            field: "drive",
+            value: format!("speed {cruise}, dt {}", opts.drive.dt_secs),
+            rule: "speed and step must be finite and > 0",
+        });
+    }
+    let mut pose = start;
+    let mut t = 0.0;
+    let mut runs = Vec::new();
+    let n = path.segments.len();
+    for (k, seg) in path.segments.iter().enumerate() {
+        if seg.points.len() < 2 {
+            continue;
+        }
+        let tol = if k + 1 == n {
+            opts.final_tolerance
+        } else {
+            opts.drive.tolerance
+        };
+        runs.push(track_segment(
+            ctrl, vehicle, &mut pose, &mut t, seg, tol, cruise, opts,
+        )?);
+    }
+    let end = path.end().unwrap_or(start);
+    let d = (end.position() - pose.position()).length();
+    let h = heading_error(pose.theta, end.theta);
+    Ok(TrackRun {
+        reached: !runs.is_empty() && opts.final_tolerance.contains(d, h),
+        max_deviation_m: runs
+            .iter()
+            .fold(0.0f64, |m, r: &SegmentRun| m.max(r.max_deviation_m)),
+        final_pose: pose,
+        final_distance_m: d,
+        final_heading_error_rad: h,
+        corrections: 0,
+        segments: runs,
+    })
+}
+
+#[allow(clippy::too_many_arguments)]
+fn track_segment(
+    ctrl: &mut TwoStageController,
+    vehicle: &Vehicle,
+    pose: &mut Pose,
+    t: &mut f64,
+    seg: &Segment,
+    tol: crate::controller::Tolerance,
+    cruise: f64,
+    opts: &TrackOptions,
+) -> Result<SegmentRun, ControllerError> {
+    let len = seg.length_m();
+    let end = seg.end().unwrap_or(*pose);
+    let gear = seg.gear;
+    let travel = DVec2::new(end.theta.cos(), end.theta.sin()) * gear.sign();
+    let look = opts.look_ahead_m.min(len.max(0.5));
+    let reference_at = |s: f64| -> (Pose, f64) {
+        if s <= len {
+            let p = seg.pose_at(s.max(0.0)).unwrap_or(end);
+            let i = seg
+                .points
+                .partition_point(|q| q.s < s)
+                .min(seg.points.len() - 1);
+            (p, seg.points.get(i).map_or(0.0, |q| q.kappa))
+        } else {
+            let p = end.position() + travel * (s - len);
+            (Pose::new(p.x, p.y, end.theta), 0.0)
+        }
+    };
+    let mut j = 0usize;
+    let mut steps = Vec::new();
+    let mut max_dev: f64 = 0.0;
+    let max_steps = opts
+        .drive
+        .max_steps
+        .max(((len / (cruise * 0.1 * opts.drive.dt_secs)) as usize).saturating_mul(2));
+    for _ in 0..max_steps {
+        let (s_car, dev) = project(seg, pose.position(), &mut j);
+        max_dev = max_dev.max(dev);
+        let along = gear.sign() * pose.to_local(&end).x; // < 0 before the end line
+        let remaining = (-along).max(0.0);
+        let v_mag = opts.drive.speed_at(cruise, remaining);
+        let ds = v_mag * opts.drive.dt_secs;
+        if along + 0.5 * ds >= 0.0 {
+            break;
+        }
+        let (p_ref, kappa) = reference_at(s_car);
+        let (g, _) = reference_at(s_car + look);
+        let goal = Pose::new(g.x, g.y, p_ref.theta);
+        let actual = ctrl.steer(*pose, goal, gear)?;
+        let ideal = ctrl.steer(p_ref, goal, gear)?;
+        let phi_ff = vehicle.steer_for_curvature(kappa);
+        let phi = (phi_ff + actual.phi_rad - ideal.phi_rad)
+            .clamp(-vehicle.phi_max_rad, vehicle.phi_max_rad);
+        let v = gear.sign() * v_mag;
+        steps.push(StepRecord {
+            t: *t,
+            pose: *pose,
+            phi_rad: phi,
+            v_mps: v,
+            gear,
+            d_e_m: actual.inputs.d_e,
+            u1_rad: actual.inputs.u1,
+            u2_rad: actual.inputs.u2,
+            theta_e_rad: actual.theta_e_rad,
+        });
+        let next = vehicle.step_exact(*pose, v, phi, opts.drive.dt_secs);
+        *pose = Pose::new(next.x, next.y, wrap_pi(next.theta));
+        *t += opts.drive.dt_secs;
+    }
+    let d = (end.position() - pose.position()).length();
+    let h = heading_error(pose.theta, end.theta);
+    steps.push(StepRecord {
+        t: *t,
+        pose: *pose,
+        phi_rad: 0.0,
+        v_mps: 0.0,
+        gear,
+        d_e_m: d,
+        u1_rad: 0.0,
+        u2_rad: 0.0,
+        theta_e_rad: 0.0,
+    });
+    Ok(SegmentRun {
+        gear,
+        steps,
+        reached: tol.contains(d, h),
+        final_distance_m: d,
+        final_heading_error_rad: h,
+        max_deviation_m: max_dev,
+        correction: false,
+    })
+}
+
+/// Arc length of the projection of `p` on the segment's polyline and the distance to it,
+/// searching a window forward from the last index so progress is monotone.
+fn project(seg: &Segment, p: DVec2, j: &mut usize) -> (f64, f64) {
+    let pts = &seg.points;
+    let lo = j.saturating_sub(2);
+    let hi = (*j + 80).min(pts.len().saturating_sub(1));
+    let mut best = (f64::INFINITY, *j, 0.0);
+    for i in lo..hi {
+        let (Some(a), Some(b)) = (pts.get(i), pts.get(i + 1)) else {
+            continue;
+        };
+        let (pa, pb) = (a.pose.position(), b.pose.position());
+        let ab = pb - pa;
+        let u = if ab.length_squared() > 0.0 {
+            ((p - pa).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let d = (pa + ab * u - p).length();
+        if d < best.0 {
+            best = (d, i, u);
+        }
+    }
+    *j = best.1;
+    match (pts.get(best.1), pts.get(best.1 + 1)) {
+        (Some(a), Some(b)) => (a.s + best.2 * (b.s - a.s), best.0),
+        (Some(a), None) => (a.s, best.0),
+        _ => (0.0, best.0),
+    }
+}
