@@ -54,7 +54,10 @@ occupied = true
 fn enterable(len: f64, family: Family, margins: &Margins, step: f64) -> bool {
     let sc = lot(len, margins);
     let space = sc.space("gap").expect("gap").clone();
-    let grid = Grid { step_m: step, ..Grid::default() };
+    let grid = Grid {
+        step_m: step,
+        ..Grid::default()
+    };
     region_map(&sc, &space, family, &grid).counts()[1] > 0
 }
 
@@ -62,7 +65,10 @@ fn main() {
     let settings = [
         ("zero margin", Margins::ZERO),
         ("eps_safe 0.3 m everywhere", Margins::uniform(0.3)),
-        ("defaults (cars 0.1 m, kerb/walls 0.3 m)", Margins::default()),
+        (
+            "defaults (cars 0.1 m, kerb/walls 0.3 m)",
+            Margins::default(),
+        ),
     ];
     println!("| family | margins | smallest space [m] | space - car length [m] |");
     println!("|---|---|---|---|");

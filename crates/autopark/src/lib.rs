@@ -10,13 +10,17 @@
 
 pub mod angle;
 pub mod arcs;
+pub mod connect;
 pub mod controller;
+pub mod drive;
 pub mod feasibility;
 pub mod geometry;
 pub mod kernel;
+pub mod optimiser;
 pub mod path;
 pub mod quintic;
 pub mod regions;
 pub mod scenario;
+pub mod sim;
 pub mod space;
 pub mod vehicle;

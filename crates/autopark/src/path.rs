@@ -81,8 +81,16 @@ impl Segment {
     /// `start`, sampled at most `spacing_m` apart. Exact: every sample lies on the arc.
     pub fn arc(start: Pose, kappa: f64, length_m: f64, gear: Gear, spacing_m: f64) -> Segment {
         // A non-finite length or spacing gives an empty arc rather than a huge allocation.
-        let length = if length_m.is_finite() { length_m.max(0.0) } else { 0.0 };
-        let spacing = if spacing_m.is_finite() { spacing_m.max(1e-3) } else { 1.0 };
+        let length = if length_m.is_finite() {
+            length_m.max(0.0)
+        } else {
+            0.0
+        };
+        let spacing = if spacing_m.is_finite() {
+            spacing_m.max(1e-3)
+        } else {
+            1.0
+        };
         let n = ((length / spacing).ceil() as usize).clamp(1, 1_000_000);
         let mut points = Vec::with_capacity(n + 1);
         for i in 0..=n {
