@@ -1,0 +1,270 @@
+//! The eight base formulas of Reeds & Shepp (1990), section 8, for a unit turning radius.
+//!
+//! Each solves one word family for a goal `(x, y, phi)` seen from a start at the origin
+//! heading along +x, and returns the word's parameters `(t, u, v)` when the word exists
+//! with the signs its name demands. The formulation (including the corrections to the
+//! paper's typos in 8.3/8.4 and 8.11) follows OMPL's `ReedsSheppStateSpace`, which is the
+//! reference most implementations are checked against. The symmetries that turn these
+//! eight into the 48 words live in [`crate::words`].
+
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+
+/// Slack on the sign tests: parameters this close to zero count as zero, so a word
+/// whose first arc is `-1e-16` because of rounding is still accepted.
+const ZERO: f64 = 10.0 * f64::EPSILON;
+
+/// Wraps an angle to `[-pi, pi]`.
+pub(crate) fn mod2pi(x: f64) -> f64 {
+    let v = x % TAU;
+    if v < -PI {
+        v + TAU
+    } else if v > PI {
+        v - TAU
+    } else {
+        v
+    }
+}
+
+/// A normalised query with the heading's sine and cosine computed once, because every
+/// formula needs them and the symmetries only flip their signs.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Query {
+    pub x: f64,
+    pub y: f64,
+    pub phi: f64,
+    pub sin_phi: f64,
+    pub cos_phi: f64,
+}
+
+impl Query {
+    /// Builds a query, computing `sin` and `cos` of `phi`.
+    pub fn new(x: f64, y: f64, phi: f64) -> Query {
+        let (sin_phi, cos_phi) = phi.sin_cos();
+        Query {
+            x,
+            y,
+            phi,
+            sin_phi,
+            cos_phi,
+        }
+    }
+
+    /// Time flip: the goal mirrored through the start's lateral axis. Solving this and
+    /// negating every length gives the same word driven in the other gear.
+    pub fn timeflip(self) -> Query {
+        Query {
+            x: -self.x,
+            phi: -self.phi,
+            sin_phi: -self.sin_phi,
+            ..self
+        }
+    }
+
+    /// Reflection: the goal mirrored through the start's heading axis. Solving this and
+    /// swapping left and right gives the mirrored word.
+    pub fn reflect(self) -> Query {
+        Query {
+            y: -self.y,
+            phi: -self.phi,
+            sin_phi: -self.sin_phi,
+            ..self
+        }
+    }
+
+    /// Backwards: the start seen from the goal, so that solving this and reading the
+    /// word in reverse order gives a word that ends where the original starts.
+    pub fn backwards(self) -> Query {
+        Query {
+            x: self.x * self.cos_phi + self.y * self.sin_phi,
+            y: self.x * self.sin_phi - self.y * self.cos_phi,
+            ..self
+        }
+    }
+}
+
+/// Formula 8.1: `L+ S+ L+`.
+pub(crate) fn lp_sp_lp(q: Query) -> Option<[f64; 3]> {
+    let xi = q.x - q.sin_phi;
+    let eta = q.y - 1.0 + q.cos_phi;
+    let u = xi.hypot(eta);
+    let t = eta.atan2(xi);
+    if t >= -ZERO {
+        let v = mod2pi(q.phi - t);
+        if v >= -ZERO {
+            return Some([t, u, v]);
+        }
+    }
+    None
+}
+
+/// Formula 8.2: `L+ S+ R+`.
+pub(crate) fn lp_sp_rp(q: Query) -> Option<[f64; 3]> {
+    let xi = q.x + q.sin_phi;
+    let eta = q.y - 1.0 - q.cos_phi;
+    let u1_sq = xi * xi + eta * eta;
+    if u1_sq >= 4.0 {
+        let t1 = eta.atan2(xi);
+        let u = (u1_sq - 4.0).sqrt();
+        let theta = 2.0_f64.atan2(u);
+        let t = mod2pi(t1 + theta);
+        let v = mod2pi(t - q.phi);
+        if t >= -ZERO && v >= -ZERO {
+            return Some([t, u, v]);
+        }
+    }
+    None
+}
+
+/// Formulas 8.3 and 8.4 together: `L+ R- L?`. The last arc may take either sign, which
+/// covers both `C|C|C` and `C|CC`; the backwards symmetry adds `CC|C`.
+pub(crate) fn lp_rm_l(q: Query) -> Option<[f64; 3]> {
+    let xi = q.x - q.sin_phi;
+    let eta = q.y - 1.0 + q.cos_phi;
+    let u1 = xi.hypot(eta);
+    if u1 <= 4.0 {
+        let theta = eta.atan2(xi);
+        let u = -2.0 * (0.25 * u1).asin();
+        let t = mod2pi(theta + 0.5 * u + PI);
+        let v = mod2pi(q.phi - t + u);
+        if t >= -ZERO && u <= ZERO {
+            return Some([t, u, v]);
+        }
+    }
+    None
+}
+
+/// The `(tau, omega)` helper shared by the two four-arc formulas.
+fn tau_omega(u: f64, v: f64, xi: f64, eta: f64, phi: f64) -> (f64, f64) {
+    let delta = mod2pi(u - v);
+    let (sin_u, cos_u) = u.sin_cos();
+    let (sin_d, cos_d) = delta.sin_cos();
+    let a = sin_u - sin_d;
+    let b = cos_u - cos_d - 1.0;
+    let t1 = (eta * a - xi * b).atan2(xi * a + eta * b);
+    let t2 = 2.0 * (cos_d - v.cos() - cos_u) + 3.0;
+    let tau = if t2 < 0.0 {
+        mod2pi(t1 + PI)
+    } else {
+        mod2pi(t1)
+    };
+    let omega = mod2pi(tau - u + v - phi);
+    (tau, omega)
+}
+
+/// Formula 8.7: `L+ R+(u) L-(u) R-`, returned as `[t, u, v]` with the word
+/// `t, u, -u, v`.
+pub(crate) fn lp_rup_lum_rm(q: Query) -> Option<[f64; 3]> {
+    let xi = q.x + q.sin_phi;
+    let eta = q.y - 1.0 - q.cos_phi;
+    let rho = 0.25 * (2.0 + xi.hypot(eta));
+    if rho <= 1.0 {
+        let u = rho.acos();
+        let (t, v) = tau_omega(u, -u, xi, eta, q.phi);
+        if t >= -ZERO && v <= ZERO {
+            return Some([t, u, v]);
+        }
+    }
+    None
+}
+
+/// Formula 8.8: `L+ R-(u) L-(u) R+`, returned as `[t, u, v]` with the word
+/// `t, u, u, v`.
+pub(crate) fn lp_rum_lum_rp(q: Query) -> Option<[f64; 3]> {
+    let xi = q.x + q.sin_phi;
+    let eta = q.y - 1.0 - q.cos_phi;
+    let rho = (20.0 - xi * xi - eta * eta) / 16.0;
+    if (0.0..=1.0).contains(&rho) {
+        let u = -rho.acos();
+        if u >= -FRAC_PI_2 {
+            let (t, v) = tau_omega(u, u, xi, eta, q.phi);
+            if t >= -ZERO && v >= -ZERO {
+                return Some([t, u, v]);
+            }
+        }
+    }
+    None
+}
+
+/// Formula 8.9: `L+ R-(pi/2) S- L-`, returned as `[t, u, v]` with the word
+/// `t, -pi/2, u, v`.
+pub(crate) fn lp_rm_sm_lm(q: Query) -> Option<[f64; 3]> {
+    let xi = q.x - q.sin_phi;
+    let eta = q.y - 1.0 + q.cos_phi;
+    let rho = xi.hypot(eta);
+    if rho >= 2.0 {
+        let theta = eta.atan2(xi);
+        let r = (rho * rho - 4.0).sqrt();
+        let u = 2.0 - r;
+        let t = mod2pi(theta + r.atan2(-2.0));
+        let v = mod2pi(q.phi - FRAC_PI_2 - t);
+        if t >= -ZERO && u <= ZERO && v <= ZERO {
+            return Some([t, u, v]);
+        }
+    }
+    None
+}
+
+/// Formula 8.10: `L+ R-(pi/2) S- R-`, returned as `[t, u, v]` with the word
+/// `t, -pi/2, u, v`.
+pub(crate) fn lp_rm_sm_rm(q: Query) -> Option<[f64; 3]> {
+    let xi = q.x + q.sin_phi;
+    let eta = q.y - 1.0 - q.cos_phi;
+    let rho = eta.hypot(xi);
+    if rho >= 2.0 {
+        let t = xi.atan2(-eta);
+        let u = 2.0 - rho;
+        let v = mod2pi(t + FRAC_PI_2 - q.phi);
+        if t >= -ZERO && u <= ZERO && v <= ZERO {
+            return Some([t, u, v]);
+        }
+    }
+    None
+}
+
+/// Formula 8.11: `L+ R-(pi/2) S- L-(pi/2) R+`, returned as `[t, u, v]` with the word
+/// `t, -pi/2, u, -pi/2, v`.
+pub(crate) fn lp_rm_s_lm_rp(q: Query) -> Option<[f64; 3]> {
+    let xi = q.x + q.sin_phi;
+    let eta = q.y - 1.0 - q.cos_phi;
+    let rho = xi.hypot(eta);
+    if rho >= 2.0 {
+        let u = 4.0 - (rho * rho - 4.0).sqrt();
+        if u <= ZERO {
+            let t = mod2pi(((4.0 - u) * xi - 2.0 * eta).atan2(-2.0 * xi + (u - 4.0) * eta));
+            let v = mod2pi(t - q.phi);
+            if t >= -ZERO && v >= -ZERO {
+                return Some([t, u, v]);
+            }
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mod2pi_wraps_into_the_closed_half_turn_range() {
+        assert!((mod2pi(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-15);
+        assert!((mod2pi(-3.0 * PI / 2.0) - PI / 2.0).abs() < 1e-15);
+        assert!((mod2pi(7.0 * TAU + 0.25) - 0.25).abs() < 1e-12);
+        assert_eq!(mod2pi(0.5), 0.5);
+    }
+
+    #[test]
+    fn lsl_for_a_goal_straight_ahead_is_a_pure_line() {
+        // Goal 3 radii ahead, same heading: t = v = 0, u = 3.
+        let p = lp_sp_lp(Query::new(3.0, 0.0, 0.0)).unwrap_or([f64::NAN; 3]);
+        assert!(p[0].abs() < 1e-15 && (p[1] - 3.0).abs() < 1e-15 && p[2].abs() < 1e-15);
+    }
+
+    #[test]
+    fn lsl_for_a_quarter_turn_left_is_one_arc() {
+        // A quarter circle of radius 1 from the origin ends at (1, 1) heading +y.
+        let p = lp_sp_lp(Query::new(1.0, 1.0, FRAC_PI_2)).unwrap_or([f64::NAN; 3]);
+        // The two arcs of the word are interchangeable here; only their sum is fixed.
+        assert!((p[0] + p[2] - FRAC_PI_2).abs() < 1e-12, "{p:?}");
+        assert!(p[1].abs() < 1e-12, "{p:?}");
+    }
+}
