@@ -16,9 +16,32 @@ use autopark::controller::TwoStageController;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let c = TwoStageController::paper_unoptimised();
-    if std::env::args().nth(1).as_deref() == Some("fll") {
-        print!("{}", c.to_fll());
-        return Ok(());
+    match std::env::args().nth(1).as_deref() {
+        Some("fll") => {
+            print!("{}", c.to_fll());
+            return Ok(());
+        }
+        Some("time") => {
+            // A fixed workload for `perf stat` (instructions per evaluation do not
+            // depend on machine load the way wall-clock time does).
+            let mut c = c;
+            let n: u32 = std::env::var("N")
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(1_000_000);
+            let t0 = std::time::Instant::now();
+            let mut acc = 0.0;
+            for k in 0..n {
+                let u1 = -170.0 + f64::from(k % 340);
+                let u2 = 150.0 - f64::from(k.wrapping_mul(7) % 300);
+                let d = f64::from(k % 40) * 0.5;
+                acc += c.evaluate_deg(u1, u2, d)?.phi_deg;
+            }
+            let ns = t0.elapsed().as_secs_f64() * 1e9 / f64::from(n);
+            println!("{n} two-stage evaluations: {ns:.0} ns each (checksum {acc:.3})");
+            return Ok(());
+        }
+        _ => {}
     }
     let mut s1 = c.stage1().clone();
     let mut s2 = c.stage2().clone();

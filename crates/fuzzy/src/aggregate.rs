@@ -162,14 +162,21 @@ fn for_each_piece(
             if shi <= p || slo >= q {
                 continue;
             }
-            let (va, vb) = (t.membership.eval(xa), t.membership.eval(xb));
-            if va == 0.0 && vb == 0.0 {
-                continue;
-            }
-            let slope = (vb - va) / (xb - xa);
+            let (slope, icpt) = match t.membership.line_at(0.5 * (p + q)) {
+                Some(Some(line)) => line,
+                Some(None) => continue,
+                None => {
+                    let (va, vb) = (t.membership.eval(xa), t.membership.eval(xb));
+                    if va == 0.0 && vb == 0.0 {
+                        continue;
+                    }
+                    let slope = (vb - va) / (xb - xa);
+                    (slope, va - slope * xa)
+                }
+            };
             s.lines.push(Line {
                 slope,
-                icpt: va - slope * xa,
+                icpt,
                 h: a.degree,
                 imp: a.implication,
             });

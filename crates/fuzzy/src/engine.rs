@@ -44,7 +44,25 @@ pub struct Engine {
     outputs: Vec<OutputVariable>,
     blocks: Vec<RuleBlock>,
     offsets: Vec<usize>,
+    /// Conjunction-only rules, listed under the mu index of their first leaf, so
+    /// that only rules whose first leaf is non-zero are looked at.
+    by_first_leaf: Vec<Vec<FlatRule>>,
+    /// Rules with OR/NOT, evaluated on their tree (block, rule).
+    tree_rules: Vec<(usize, usize)>,
+    /// Flat indices into `Scratch::mu` for the flat rules' leaves.
+    leaves: Vec<usize>,
     scratch: Scratch,
+}
+
+/// A conjunction-only rule: its leaves are `leaves[start..start + len]`.
+/// Flattening and the first-leaf index matter for speed: walking every rule's
+/// tree was most of the evaluation time of a 7x7 rule base.
+#[derive(Debug, Clone, Copy)]
+struct FlatRule {
+    block: usize,
+    rule: usize,
+    start: usize,
+    len: usize,
 }
 
 #[derive(Debug, Clone, Default)]
@@ -81,6 +99,9 @@ impl Engine {
             outputs,
             blocks: rule_blocks,
             offsets: Vec::new(),
+            by_first_leaf: Vec::new(),
+            tree_rules: Vec::new(),
+            leaves: Vec::new(),
             scratch: Scratch::default(),
         };
         e.validate()?;
@@ -164,6 +185,32 @@ impl Engine {
         for v in &self.inputs {
             self.offsets.push(n);
             n += v.terms.len();
+        }
+        self.leaves.clear();
+        self.tree_rules.clear();
+        self.by_first_leaf = vec![Vec::new(); n];
+        for (bi, b) in self.blocks.iter().enumerate() {
+            for (ri, r) in b.rules.iter().enumerate() {
+                let start = self.leaves.len();
+                let flat = flatten(&r.antecedent, &self.offsets, &mut self.leaves);
+                match self.leaves.get(start) {
+                    Some(&first) if flat && first < n => {
+                        let fr = FlatRule {
+                            block: bi,
+                            rule: ri,
+                            start,
+                            len: self.leaves.len() - start,
+                        };
+                        if let Some(list) = self.by_first_leaf.get_mut(first) {
+                            list.push(fr);
+                        }
+                    }
+                    _ => {
+                        self.leaves.truncate(start);
+                        self.tree_rules.push((bi, ri));
+                    }
+                }
+            }
         }
         let mut acts = Vec::with_capacity(self.outputs.len());
         let (mut max_acts, mut max_kinks) = (0, 0);
@@ -287,37 +334,42 @@ impl Engine {
         for a in &mut s.acts {
             a.clear();
         }
-        for b in self.blocks.iter().filter(|b| b.enabled) {
-            let conj = b.conjunction.unwrap_or(TNorm::Minimum);
-            let disj = b.disjunction.unwrap_or(SNorm::Maximum);
-            for r in &b.rules {
-                let deg = r.weight * fire(&r.antecedent, &s.mu, &self.offsets, conj, disj);
-                if deg <= 0.0 {
+        for (i, list) in self.by_first_leaf.iter().enumerate() {
+            if s.mu.get(i).is_none_or(|&m| m <= 0.0) {
+                continue;
+            }
+            for fr in list {
+                let Some(b) = self.blocks.get(fr.block) else {
+                    continue;
+                };
+                if !b.enabled {
                     continue;
                 }
-                for c in &r.consequents {
-                    let Some(list) = s.acts.get_mut(c.output) else {
-                        continue;
-                    };
-                    let merge = self
-                        .outputs
-                        .get(c.output)
-                        .is_some_and(|v| v.aggregation == SNorm::Maximum);
-                    let existing = if merge {
-                        list.iter_mut()
-                            .find(|a| a.term == c.term && a.implication == b.implication)
-                    } else {
-                        None
-                    };
-                    match existing {
-                        Some(a) => a.degree = a.degree.max(deg),
-                        None => list.push(Activation {
-                            term: c.term,
-                            degree: deg,
-                            implication: b.implication,
-                        }),
+                let conj = b.conjunction.unwrap_or(TNorm::Minimum);
+                let mut deg = 1.0;
+                for &li in self.leaves.get(fr.start..fr.start + fr.len).unwrap_or(&[]) {
+                    // Every t-norm has T(0, x) = 0: stop at the first zero.
+                    let m = s.mu.get(li).copied().unwrap_or(0.0);
+                    if m <= 0.0 {
+                        deg = 0.0;
+                        break;
                     }
+                    deg = conj.apply(deg, m);
                 }
+                if let Some(r) = b.rules.get(fr.rule) {
+                    activate(&mut s.acts, &self.outputs, b, r, deg);
+                }
+            }
+        }
+        for &(bi, ri) in &self.tree_rules {
+            let Some(b) = self.blocks.get(bi).filter(|b| b.enabled) else {
+                continue;
+            };
+            let conj = b.conjunction.unwrap_or(TNorm::Minimum);
+            let disj = b.disjunction.unwrap_or(SNorm::Maximum);
+            if let Some(r) = b.rules.get(ri) {
+                let deg = fire(&r.antecedent, &s.mu, &self.offsets, conj, disj);
+                activate(&mut s.acts, &self.outputs, b, r, deg);
             }
         }
         for ((v, acts), out) in self.outputs.iter().zip(&s.acts).zip(&mut s.outcomes) {
@@ -348,6 +400,57 @@ impl Engine {
             (Some(v), Some(a)) => aggregate::aggregate_at(v, a, x),
             _ => 0.0,
         }
+    }
+}
+
+/// Records the conclusions of rule `r` of block `b` fired to `fired` (before weight).
+fn activate(
+    acts: &mut [Vec<Activation>],
+    outputs: &[OutputVariable],
+    b: &RuleBlock,
+    r: &crate::rule::Rule,
+    fired: f64,
+) {
+    let deg = r.weight * fired;
+    if deg <= 0.0 {
+        return;
+    }
+    for c in &r.consequents {
+        let Some(list) = acts.get_mut(c.output) else {
+            continue;
+        };
+        let merge = outputs
+            .get(c.output)
+            .is_some_and(|v| v.aggregation == SNorm::Maximum);
+        let existing = if merge {
+            list.iter_mut()
+                .find(|a| a.term == c.term && a.implication == b.implication)
+        } else {
+            None
+        };
+        match existing {
+            Some(a) => a.degree = a.degree.max(deg),
+            None => list.push(Activation {
+                term: c.term,
+                degree: deg,
+                implication: b.implication,
+            }),
+        }
+    }
+}
+
+/// Appends the mu indices of an AND-chain of leaves; false if the tree has OR/NOT.
+fn flatten(e: &Antecedent, offsets: &[usize], out: &mut Vec<usize>) -> bool {
+    match e {
+        Antecedent::Is { input, term } => match offsets.get(*input) {
+            Some(o) => {
+                out.push(o + term);
+                true
+            }
+            None => false,
+        },
+        Antecedent::And(l, r) => flatten(l, offsets, out) && flatten(r, offsets, out),
+        Antecedent::Not(_) | Antecedent::Or(..) => false,
     }
 }
 

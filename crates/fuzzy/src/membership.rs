@@ -133,6 +133,76 @@ impl Membership {
         }
     }
 
+    /// The straight piece `mu = slope x + intercept` through `x`, for `x` strictly
+    /// between two kinks: `Some(None)` where the membership is zero there,
+    /// `None` for the Gaussian (not piecewise linear).
+    pub fn line_at(&self, x: f64) -> Option<Option<(f64, f64)>> {
+        let rise = |a: f64, b: f64| Some((1.0 / (b - a), -a / (b - a)));
+        let fall = |c: f64, d: f64| Some((-1.0 / (d - c), d / (d - c)));
+        Some(match *self {
+            Membership::Triangle { a, b, c } => {
+                if x <= a || x >= c {
+                    None
+                } else if x < b {
+                    rise(a, b)
+                } else {
+                    fall(b, c)
+                }
+            }
+            Membership::Trapezoid { a, b, c, d } => {
+                if x <= a || x >= d {
+                    None
+                } else if x < b {
+                    rise(a, b)
+                } else if x <= c {
+                    Some((0.0, 1.0))
+                } else {
+                    fall(c, d)
+                }
+            }
+            Membership::Ramp { start, end } => {
+                if start < end {
+                    if x <= start {
+                        None
+                    } else if x >= end {
+                        Some((0.0, 1.0))
+                    } else {
+                        rise(start, end)
+                    }
+                } else if x >= start {
+                    None
+                } else if x <= end {
+                    Some((0.0, 1.0))
+                } else {
+                    fall(end, start)
+                }
+            }
+            Membership::PiecewiseLinear(ref pts) => {
+                let (Some(first), Some(last)) = (pts.first(), pts.last()) else {
+                    return Some(None);
+                };
+                let (slope, icpt) = if x <= first.0 {
+                    (0.0, first.1)
+                } else if x >= last.0 {
+                    (0.0, last.1)
+                } else {
+                    pts.windows(2)
+                        .find(|w| x >= w[0].0 && x < w[1].0)
+                        .map_or((0.0, last.1), |w| {
+                            let sl = (w[1].1 - w[0].1) / (w[1].0 - w[0].0);
+                            (sl, w[0].1 - sl * w[0].0)
+                        })
+                };
+                if slope == 0.0 && icpt <= 0.0 {
+                    None
+                } else {
+                    Some((slope, icpt))
+                }
+            }
+            Membership::Gaussian { .. } => return None,
+        })
+    }
+
     /// True when the shape is a finite union of straight pieces (all but Gaussian).
     pub fn is_piecewise_linear(&self) -> bool {
         !matches!(self, Membership::Gaussian { .. })
