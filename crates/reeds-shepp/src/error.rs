@@ -31,8 +31,9 @@ pub enum RsError {
         limit: usize,
     },
     /// No word of the family produced a path. For finite inputs this happens only when
-    /// the scaled coordinates overflow (e.g. a distance of 1e300 m with r = 1e-300 m).
-    #[error("no Reeds-Shepp word solves this query (inputs too large for f64 arithmetic?)")]
+    /// the goal is more than 1e150 turning radii from the start (e.g. 1e300 m with
+    /// r = 1 m), beyond what the formulas evaluate without overflow.
+    #[error("no Reeds-Shepp word solves this query (goal more than 1e150 turning radii away?)")]
     NoPath,
 }
 

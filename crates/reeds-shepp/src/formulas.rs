@@ -14,7 +14,20 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 const ZERO: f64 = 10.0 * f64::EPSILON;
 
 /// Wraps an angle to `[-pi, pi]`.
+///
+/// The formulas only wrap sums of a few angles, so two conditional corrections are
+/// enough and much cheaper than `fmod`, which is kept for the general case.
+#[inline]
 pub(crate) fn mod2pi(x: f64) -> f64 {
+    if x.abs() <= 3.0 * PI {
+        return if x > PI {
+            x - TAU
+        } else if x < -PI {
+            x + TAU
+        } else {
+            x
+        };
+    }
     let v = x % TAU;
     if v < -PI {
         v + TAU
@@ -23,6 +36,13 @@ pub(crate) fn mod2pi(x: f64) -> f64 {
     } else {
         v
     }
+}
+
+/// `sqrt(a^2 + b^2)` without `hypot`'s overflow protection, which costs more than the
+/// rest of a formula; [`crate::solve`] keeps normalised coordinates far below `1e150`.
+#[inline]
+fn norm(a: f64, b: f64) -> f64 {
+    (a * a + b * b).sqrt()
 }
 
 /// A normalised query with the heading's sine and cosine computed once, because every
@@ -86,7 +106,7 @@ impl Query {
 pub(crate) fn lp_sp_lp(q: Query) -> Option<[f64; 3]> {
     let xi = q.x - q.sin_phi;
     let eta = q.y - 1.0 + q.cos_phi;
-    let u = xi.hypot(eta);
+    let u = norm(xi, eta);
     let t = eta.atan2(xi);
     if t >= -ZERO {
         let v = mod2pi(q.phi - t);
@@ -120,7 +140,7 @@ pub(crate) fn lp_sp_rp(q: Query) -> Option<[f64; 3]> {
 pub(crate) fn lp_rm_l(q: Query) -> Option<[f64; 3]> {
     let xi = q.x - q.sin_phi;
     let eta = q.y - 1.0 + q.cos_phi;
-    let u1 = xi.hypot(eta);
+    let u1 = norm(xi, eta);
     if u1 <= 4.0 {
         let theta = eta.atan2(xi);
         let u = -2.0 * (0.25 * u1).asin();
@@ -156,7 +176,7 @@ fn tau_omega(u: f64, v: f64, xi: f64, eta: f64, phi: f64) -> (f64, f64) {
 pub(crate) fn lp_rup_lum_rm(q: Query) -> Option<[f64; 3]> {
     let xi = q.x + q.sin_phi;
     let eta = q.y - 1.0 - q.cos_phi;
-    let rho = 0.25 * (2.0 + xi.hypot(eta));
+    let rho = 0.25 * (2.0 + norm(xi, eta));
     if rho <= 1.0 {
         let u = rho.acos();
         let (t, v) = tau_omega(u, -u, xi, eta, q.phi);
@@ -190,7 +210,7 @@ pub(crate) fn lp_rum_lum_rp(q: Query) -> Option<[f64; 3]> {
 pub(crate) fn lp_rm_sm_lm(q: Query) -> Option<[f64; 3]> {
     let xi = q.x - q.sin_phi;
     let eta = q.y - 1.0 + q.cos_phi;
-    let rho = xi.hypot(eta);
+    let rho = norm(xi, eta);
     if rho >= 2.0 {
         let theta = eta.atan2(xi);
         let r = (rho * rho - 4.0).sqrt();
@@ -209,7 +229,7 @@ pub(crate) fn lp_rm_sm_lm(q: Query) -> Option<[f64; 3]> {
 pub(crate) fn lp_rm_sm_rm(q: Query) -> Option<[f64; 3]> {
     let xi = q.x + q.sin_phi;
     let eta = q.y - 1.0 - q.cos_phi;
-    let rho = eta.hypot(xi);
+    let rho = norm(eta, xi);
     if rho >= 2.0 {
         let t = xi.atan2(-eta);
         let u = 2.0 - rho;
@@ -226,7 +246,7 @@ pub(crate) fn lp_rm_sm_rm(q: Query) -> Option<[f64; 3]> {
 pub(crate) fn lp_rm_s_lm_rp(q: Query) -> Option<[f64; 3]> {
     let xi = q.x + q.sin_phi;
     let eta = q.y - 1.0 - q.cos_phi;
-    let rho = xi.hypot(eta);
+    let rho = norm(xi, eta);
     if rho >= 2.0 {
         let u = 4.0 - (rho * rho - 4.0).sqrt();
         if u <= ZERO {
@@ -250,6 +270,11 @@ mod tests {
         assert!((mod2pi(-3.0 * PI / 2.0) - PI / 2.0).abs() < 1e-15);
         assert!((mod2pi(7.0 * TAU + 0.25) - 0.25).abs() < 1e-12);
         assert_eq!(mod2pi(0.5), 0.5);
+        // Both branches agree at the switch-over.
+        for x in [2.9 * PI, 3.1 * PI, -2.9 * PI, -3.1 * PI, 1e6] {
+            let reference = (x + PI).rem_euclid(TAU) - PI;
+            assert!((mod2pi(x) - reference).abs() < 1e-9, "{x}");
+        }
     }
 
     #[test]

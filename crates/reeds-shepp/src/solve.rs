@@ -11,6 +11,10 @@ use crate::words::{shortest_word, visit_words, Word};
 /// them moves the end pose by less than `1e-12 r`.
 const NEGLIGIBLE: f64 = 1e-12;
 
+/// Largest goal offset handled, in turning radii: far beyond any physical query, far
+/// below where squaring it overflows.
+const MAX_NORMALISED: f64 = 1e150;
+
 /// Validates the inputs and expresses the goal in the start's frame, scaled to r = 1.
 fn normalised_query(
     start: (f64, f64, f64),
@@ -24,7 +28,8 @@ fn normalised_query(
     let (dx, dy) = (x1 - x0, y1 - y0);
     let x = (c * dx + s * dy) / r;
     let y = (-s * dx + c * dy) / r;
-    if !(x.is_finite() && y.is_finite()) {
+    // The formulas square these without overflow protection (see `formulas::norm`).
+    if !(x.abs() <= MAX_NORMALISED && y.abs() <= MAX_NORMALISED) {
         return Err(RsError::NoPath);
     }
     Ok(Query::new(x, y, mod2pi(th1 - th0)))
