@@ -44,9 +44,19 @@ impl RsPath {
     ) -> Result<(f64, f64, f64), RsError> {
         let start = error::pose(["start.x", "start.y", "start.theta"], start)?;
         let r = error::radius(turning_radius)?;
+        self.check_lengths()?;
         Ok(self.segments.iter().fold(start, |pose, seg| {
             advance(pose, seg.kind.curvature(r), seg.length)
         }))
+    }
+
+    /// Refuses hand-built paths with a NaN or infinite segment length, which would
+    /// otherwise turn every pose after them into NaN.
+    pub(crate) fn check_lengths(&self) -> Result<(), RsError> {
+        for seg in &self.segments {
+            error::finite("segment.length", seg.length)?;
+        }
+        Ok(())
     }
 
     /// Number of gear changes (cusps) along the path.

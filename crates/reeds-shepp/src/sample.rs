@@ -68,6 +68,7 @@ impl RsPath {
         if step <= 0.0 {
             return Err(RsError::NonPositiveStep(step));
         }
+        self.check_lengths()?;
         let pieces: Vec<f64> = self
             .segments
             .iter()

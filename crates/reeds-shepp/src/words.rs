@@ -50,6 +50,7 @@ fn word<const N: usize>(
     flip: bool,
     reverse: bool,
 ) -> Word {
+    const { assert!(N <= 5, "a Reeds-Shepp word has at most five segments") };
     let mut steers = [S; 5];
     let mut out = [0.0; 5];
     for i in 0..N {

@@ -103,3 +103,18 @@ fn non_finite_and_non_positive_inputs_are_refused() {
     assert!(shortest_path(o, o, 0.0).is_none());
     assert_eq!(solve(o, o, -1.0), Err(RsError::NonPositiveRadius(-1.0)));
 }
+
+#[test]
+fn paths_serialise_with_lowercase_steer_names_and_round_trip() {
+    let p = solve((0.0, 0.0, 0.0), (2.0, 2.0, FRAC_PI_2), 2.0).expect("valid");
+    let json = serde_json::to_string(&p).expect("serialisable");
+    assert_eq!(
+        json,
+        format!(
+            r#"{{"segments":[{{"kind":"left","length":{}}}],"length":{}}}"#,
+            PI, PI
+        )
+    );
+    let back: reeds_shepp::RsPath = serde_json::from_str(&json).expect("parses");
+    assert_eq!(back, p);
+}

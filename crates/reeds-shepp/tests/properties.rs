@@ -116,3 +116,32 @@ fn the_candidates_span_the_48_words() {
     }
     assert_eq!(words.len(), 48, "{words:?}");
 }
+
+/// A random path of one to five segments, in metres for the given radius.
+fn random_path() -> impl Strategy<Value = Vec<(u8, f64)>> {
+    prop::collection::vec((0u8..3, -8.0f64..8.0), 1..=5)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(3000))]
+
+    /// Any drivable path is an upper bound on the optimum between its ends. Paths built
+    /// this way often sit exactly on a word's boundary (e.g. `L+ R+`, which is `L+ S+ R+`
+    /// with a zero line), where a formula's square root or sign test decides by rounding.
+    #[test]
+    fn the_shortest_is_no_longer_than_any_drivable_path(
+        a in pose(), segs in random_path(), r in 0.3f64..8.0,
+    ) {
+        let kinds = [reeds_shepp::Steer::Left, reeds_shepp::Steer::Straight, reeds_shepp::Steer::Right];
+        let path = RsPath::new(
+            segs.iter()
+                .map(|&(k, l)| reeds_shepp::RsSegment { kind: kinds[usize::from(k)], length: l })
+                .collect(),
+        );
+        let b = path.end_pose(a, r).map_err(|e| TestCaseError::fail(e.to_string()))?;
+        let best = shortest_path(a, b, r).ok_or_else(|| TestCaseError::fail("no path"))?;
+        prop_assert!(best.length <= path.length + 1e-9, "{} {} > {} {}", best.word(), best.length, path.word(), path.length);
+        let (dp, dth) = pose_error(&best, a, b, r);
+        prop_assert!(dp < 1e-9 && dth < 1e-9, "{}: {dp} m, {dth} rad", best.word());
+    }
+}
