@@ -27,7 +27,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ("u-turn", (0.0, 5.0, PI)),
         ("turn on the spot", (0.0, 0.0, FRAC_PI_2)),
         ("behind, reversed", (-6.0, 1.0, PI)),
-        ("ahead and across", (7.0, -4.0, -0.6)),
+        ("ahead and across", (5.5, -4.0, -0.6)),
     ];
     let rows = cases.len().div_ceil(COLUMNS);
     let (w, h) = (PANEL_PX * COLUMNS as f64, PANEL_PX * rows as f64);
@@ -60,9 +60,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         arrow(&mut svg, *goal, "black", &px)?;
         writeln!(
             svg,
-            r#"<text x="{}" y="{}">{name}: {} ({:.2} m, r = {r} m)</text>"#,
+            r#"<text x="{}" y="{}">{name}, r = {r} m</text><text x="{}" y="{}">{}: {:.2} m</text>"#,
             ox + 8.0,
             oy + 18.0,
+            ox + 8.0,
+            oy + 34.0,
             path.word(),
             path.length
         )?;
