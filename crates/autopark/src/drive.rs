@@ -87,17 +87,12 @@ fn track_segment(
     let gear = seg.gear;
     let travel = DVec2::new(end.theta.cos(), end.theta.sin()) * gear.sign();
     let look = opts.look_ahead_m.min(len.max(0.5));
-    let reference_at = |s: f64| -> (Pose, f64) {
+    let reference_at = |s: f64| -> Pose {
         if s <= len {
-            let p = seg.pose_at(s.max(0.0)).unwrap_or(end);
-            let i = seg
-                .points
-                .partition_point(|q| q.s < s)
-                .min(seg.points.len() - 1);
-            (p, seg.points.get(i).map_or(0.0, |q| q.kappa))
+            seg.pose_at(s.max(0.0)).unwrap_or(end)
         } else {
             let p = end.position() + travel * (s - len);
-            (Pose::new(p.x, p.y, end.theta), 0.0)
+            Pose::new(p.x, p.y, end.theta)
         }
     };
     let mut j = 0usize;
@@ -117,12 +112,22 @@ fn track_segment(
         if along + 0.5 * ds >= 0.0 {
             break;
         }
-        let (p_ref, kappa) = reference_at(s_car);
-        let (g, _) = reference_at(s_car + look);
+        let p_ref = reference_at(s_car);
+        let g = reference_at(s_car + look);
         let goal = Pose::new(g.x, g.y, p_ref.theta);
         let actual = ctrl.steer(*pose, goal, gear)?;
         let ideal = ctrl.steer(p_ref, goal, gear)?;
-        let phi_ff = vehicle.steer_for_curvature(kappa);
+        // Feed-forward: the curvature that turns the car by the reference's heading change
+        // over this step's rear-axle travel (v cos(phi) dt in Eq. 1), so that a change of
+        // curvature inside the step (arcs flip from full lock to full lock) is averaged
+        // rather than applied a step late.
+        let mut phi_ff = 0.0f64;
+        for _ in 0..2 {
+            let ds = (v_mag * phi_ff.cos() * opts.drive.dt_secs).max(1e-6);
+            let ahead = reference_at(s_car + ds);
+            let k_eff = wrap_pi(ahead.theta - p_ref.theta) / (gear.sign() * ds);
+            phi_ff = vehicle.steer_for_curvature(k_eff);
+        }
         let phi = (phi_ff + actual.phi_rad - ideal.phi_rad)
             .clamp(-vehicle.phi_max_rad, vehicle.phi_max_rad);
         let v = gear.sign() * v_mag;

@@ -28,6 +28,61 @@ fn run(name: &str) -> RunRecord {
     r
 }
 
+fn check_no_contact(r: &RunRecord) {
+    assert_eq!(r.collisions, 0, "{:?}", r.events);
+}
+
+#[test]
+fn movie1_parks_in_the_planned_space_without_replanning() {
+    let r = run("movie1-no-obstacle.toml");
+    assert_eq!(r.outcome, Outcome::Parked, "{}", r.reason);
+    assert_eq!(r.replans, 0);
+    assert_eq!(r.plans.len(), 1);
+    assert_eq!(r.space.as_deref(), Some(r.plans[0].space.as_str()));
+    assert!(r.final_error_m <= 0.1 && r.final_error_deg <= 2.0);
+    check_no_contact(&r);
+}
+
+#[test]
+fn movie2_never_targets_the_occupied_space() {
+    let r = run("movie2-space-occupied-at-start.toml");
+    assert_eq!(r.outcome, Outcome::Parked, "{}", r.reason);
+    assert!(r.plans.iter().all(|p| p.space != "S4"));
+    assert_ne!(r.space.as_deref(), Some("S4"));
+    check_no_contact(&r);
+}
+
+#[test]
+fn movie3_replans_once_and_parks_elsewhere() {
+    let r = run("movie3-space-taken-while-driving.toml");
+    assert_eq!(
+        r.plans[0].space, "S4",
+        "movie 3 assumes the first plan targets S4"
+    );
+    assert_eq!(r.replans, 1);
+    assert_eq!(r.outcome, Outcome::Parked, "{}", r.reason);
+    assert_ne!(r.space.as_deref(), Some("S4"));
+    assert!(r
+        .events
+        .iter()
+        .any(|e| e.kind == "occupy" && (e.t - 8.0).abs() < 0.06));
+    check_no_contact(&r);
+}
+
+#[test]
+fn same_seed_same_run_json() {
+    let strip = |mut r: RunRecord| {
+        r.wall_ms = 0.0;
+        for p in &mut r.plans {
+            p.plan_ms = 0.0;
+        }
+        serde_json::to_string(&r).unwrap()
+    };
+    let a = strip(run("movie3-space-taken-while-driving.toml"));
+    let b = strip(run("movie3-space-taken-while-driving.toml"));
+    assert_eq!(a, b);
+}
+
 #[test]
 fn paper_lot_parks() {
     let r = run("paper-lot.toml");
