@@ -23,4 +23,5 @@ pub mod regions;
 pub mod scenario;
 pub mod sim;
 pub mod space;
+pub mod tuning;
 pub mod vehicle;
