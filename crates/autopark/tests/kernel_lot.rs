@@ -91,9 +91,10 @@ fn routes_exist_to_every_free_space_and_fire_in_the_engine() {
     spaces.sort_unstable();
     assert_eq!(spaces, ["S2", "S4", "S5", "S7"]);
     assert!(set.unreachable.is_empty() && set.graph_complete);
-    // One car token: it is in one of the 13 cells or 8 RFP places, or parked in one of
-    // the 4 free spaces (parking consumes the Free token, so nothing follows).
-    assert_eq!(set.markings, 13 + 8 + 4);
+    // One car token: it is in one of the 13 cells or the RFP places of the 4 free
+    // spaces (approaches to taken spaces are not built), or parked in one of them
+    // (parking consumes the Free token, so nothing follows).
+    assert_eq!(set.markings, 13 + 4 + 4);
     assert_eq!(set.from, "C3_1");
     // Nearest first: S5 is one lateral shift up-right away, then park.
     assert_eq!(set.spaces[0].space, "S5");
@@ -150,8 +151,8 @@ fn occupying_the_target_moves_the_token_to_another_space() {
     // The next nearest is S2: up-right, two straight moves, approach, park.
     assert_eq!(set.spaces[0].space, "S2");
     assert_eq!(set.spaces[0].shortest_len, 4);
-    // Reachable markings lose the one with the car parked in S5.
-    assert_eq!(set.markings, 13 + 8 + 3);
+    // Reachable markings lose the one with the car parked in S5 (RFP_S5 stays).
+    assert_eq!(set.markings, 13 + 4 + 3);
     assert!(matches!(
         k.occupy("S99"),
         Err(KernelError::UnknownSpace { .. })
@@ -218,6 +219,13 @@ fn every_move_and_approach_rechecks_collision_free() {
     let (moves, approaches, parks) = lot.transition_counts();
     assert!(moves > 0 && approaches > 0);
     assert_eq!(parks, 8);
+    // Spaces taken when the net is built get no approach, and say why.
+    for s in lot.spaces() {
+        let taken = sc.space(&s.id).unwrap().occupied;
+        assert_eq!(s.skipped.is_some(), taken, "{}", s.id);
+        let into = lot.transitions().iter().filter(|t| t.to == s.ready).count();
+        assert_eq!(into == 0, taken, "{}", s.id);
+    }
     for t in lot.transitions() {
         let step = &t.step;
         let Some(seg) = step.segment(0.02) else {

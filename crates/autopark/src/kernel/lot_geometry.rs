@@ -19,17 +19,29 @@ use crate::vehicle::Pose;
 use glam::DVec2;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
 
 /// Sample spacing of the pieces of path that are checked, metres.
 pub const SPACING_M: f64 = 0.05;
 
 /// Fractions of a column length tried, in this order, for a straight approach: the
 /// first whose end lies in region 1 (and whose sweep is clear) is kept, so the
-/// approach is as close to a one-cell move as the region allows.
-const STRAIGHT_FRACTIONS: [f64; 6] = [1.0, 0.75, 1.25, 0.5, 1.5, 0.25];
+/// approach is as close to a one-cell move as the region allows. Half-column steps
+/// keep the number of distinct end points (each costs a region-1 test, about 0.6 ms
+/// for the arcs family) low.
+const STRAIGHT_FRACTIONS: [f64; 3] = [1.0, 0.5, 1.5];
 /// The same for a lateral-shift approach; below one column the quintic of a row's
 /// shift would exceed kappa_max.
-const LATERAL_FRACTIONS: [f64; 3] = [1.0, 1.25, 1.5];
+const LATERAL_FRACTIONS: [f64; 2] = [1.0, 1.5];
+
+/// The fractions tried for a kind: straight or lateral.
+fn fractions_of(kind: ManoeuvreKind) -> Vec<f64> {
+    if kind.delta().0 == 0 {
+        STRAIGHT_FRACTIONS.to_vec()
+    } else {
+        LATERAL_FRACTIONS.to_vec()
+    }
+}
 
 /// A place of the lot net, by what it stands for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
@@ -141,6 +153,70 @@ pub struct LotGeometry {
     pub family: Family,
 }
 
+/// The part of `world` that matters for rear-axle positions inside the world box
+/// `[lo, hi]`: the boundary and the obstacles whose bounding box comes within `pad`
+/// of it. With `pad` at least the car's reach from its rear axle plus the largest
+/// margin, no footprint over the box can tell the two worlds apart; the slack test
+/// is linear in the obstacles, so a long lot gets much cheaper.
+fn crop(world: &World, lo: DVec2, hi: DVec2, pad: f64) -> World {
+    let (lo, hi) = (lo - DVec2::splat(pad), hi + DVec2::splat(pad));
+    World {
+        boundary: world.boundary.clone(),
+        obstacles: world
+            .obstacles
+            .iter()
+            .filter(|o| {
+                let (a, b) = (o.polygon.aabb_min(), o.polygon.aabb_max());
+                a.x <= hi.x && b.x >= lo.x && a.y <= hi.y && b.y >= lo.y
+            })
+            .cloned()
+            .collect(),
+    }
+}
+
+/// The world bounding box of a box given in a frame.
+fn world_box(frame: &Pose, lo: DVec2, hi: DVec2) -> (DVec2, DVec2) {
+    let corners = [
+        DVec2::new(lo.x, lo.y),
+        DVec2::new(hi.x, lo.y),
+        DVec2::new(hi.x, hi.y),
+        DVec2::new(lo.x, hi.y),
+    ];
+    corners.iter().fold(
+        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+        |(a, b), c| {
+            let w = Pose::new(c.x, c.y, 0.0).to_world(frame).position();
+            (a.min(w), b.max(w))
+        },
+    )
+}
+
+/// The world bounding box of a box given in a space's design frame (mirrored for a
+/// space whose aisle is on its right).
+fn design_box(
+    space: &crate::space::Space,
+    vehicle: &crate::vehicle::Vehicle,
+    lo: DVec2,
+    hi: DVec2,
+) -> (DVec2, DVec2) {
+    [
+        DVec2::new(lo.x, lo.y),
+        DVec2::new(hi.x, lo.y),
+        DVec2::new(hi.x, hi.y),
+        DVec2::new(lo.x, hi.y),
+    ]
+    .iter()
+    .fold(
+        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+        |(a, b), c| {
+            let w = space
+                .local_to_world(vehicle, Pose::new(c.x, c.y, 0.0))
+                .position();
+            (a.min(w), b.max(w))
+        },
+    )
+}
+
 /// The end pose of `kind` from `start` when its column step is `fraction` of a column.
 fn step_pose(grid: &AisleGrid, start: Pose, kind: ManoeuvreKind, fraction: f64) -> Pose {
     let (dr, dc) = kind.delta();
@@ -181,6 +257,14 @@ impl LotGeometry {
         let world = scenario.world();
         let grid = AisleGrid::new(scenario, &world)?;
         let kappa_max = scenario.vehicle.kappa_max();
+        let m = &scenario.margins;
+        let pad = scenario.vehicle.max_reach_from_rear_axle()
+            + m.wall_m
+                .max(m.kerb_m)
+                .max(m.parked_car_m)
+                .max(m.other_m)
+                .max(0.0)
+            + 0.5;
 
         let moves: Vec<LotMove> = grid
             .cells
@@ -188,7 +272,10 @@ impl LotGeometry {
             .enumerate()
             .flat_map_iter(|(i, cell)| {
                 let grid = &grid;
-                let world = &world;
+                // Every move from this cell stays within a column and a row of it.
+                let reach = DVec2::new(grid.col_length_m, grid.row_width_m);
+                let (lo, hi) = world_box(&cell.pose, -reach, reach);
+                let local_world = crop(&world, lo, hi, pad);
                 ManoeuvreKind::ALL.into_iter().filter_map(move |kind| {
                     let (dr, dc) = kind.delta();
                     let row = u8::try_from(i16::from(cell.row) + i16::from(dr)).ok()?;
@@ -208,8 +295,50 @@ impl LotGeometry {
                         end: to.pose,
                         shape,
                     };
-                    sweep_clear(scenario, world, &mv).then_some(mv)
+                    sweep_clear(scenario, &local_world, &mv).then_some(mv)
                 })
+            })
+            .collect();
+
+        // Every approach candidate (cell, kind, fraction): its end pose and shape if the
+        // end is in the aisle, the shape within kappa_max and the sweep clear. The
+        // sweep does not depend on the space, so it is computed once, not per space.
+        let candidates: Vec<Vec<Option<(Pose, Shape)>>> = grid
+            .cells
+            .par_iter()
+            .map(|cell| {
+                let reach = DVec2::new(
+                    STRAIGHT_FRACTIONS.iter().fold(0.0f64, |m, &f| m.max(f)) * grid.col_length_m,
+                    grid.row_width_m,
+                );
+                let (lo, hi) = world_box(&cell.pose, -reach, reach);
+                let local_world = crop(&world, lo, hi, pad);
+                let mut out = Vec::with_capacity(6 * STRAIGHT_FRACTIONS.len());
+                for kind in ManoeuvreKind::ALL {
+                    for f in fractions_of(kind) {
+                        let end = step_pose(&grid, cell.pose, kind, f);
+                        // Ready-for-parking regions are in the aisle: an approach
+                        // does not end over the row of spaces.
+                        let found = if grid.holds(end) {
+                            shape_between(kind, cell.pose, end, kappa_max).and_then(|shape| {
+                                let mv = LotMove {
+                                    kind: MoveKind::Approach(kind),
+                                    gear: kind.gear(),
+                                    from: Node::Cell(0),
+                                    to: Node::Ready(0),
+                                    start: cell.pose,
+                                    end,
+                                    shape,
+                                };
+                                sweep_clear(scenario, &local_world, &mv).then_some((end, shape))
+                            })
+                        } else {
+                            None
+                        };
+                        out.push(found);
+                    }
+                }
+                out
             })
             .collect();
 
@@ -243,54 +372,83 @@ impl LotGeometry {
                     ));
                     return (info, Vec::new(), park);
                 }
-                let space_world = world_for_space(scenario, space);
-                let manoeuvre = Manoeuvre::new(
-                    &scenario.vehicle,
-                    &scenario.margins,
-                    &space_world,
+                if space.occupied {
+                    // The kernel only ever takes spaces (a Free token never comes
+                    // back), so RFP_k of a space taken at build time could only be
+                    // a dead end: its approaches are not computed.
+                    info.skipped = Some(
+                        "occupied when the net was built: no approach computed".to_string(),
+                    );
+                    return (info, Vec::new(), park);
+                }
+                // Rear-axle positions of the checked paths: approach ends in the
+                // window, their starts up to 1.5 columns and a row away, and the
+                // parking manoeuvre from the end down into the space.
+                let (lo, hi) = design_box(
                     space,
-                    family,
+                    &scenario.vehicle,
+                    DVec2::new(
+                        window.x_min - 1.5 * grid.col_length_m - space.length_m,
+                        -space.width_m - 1.0,
+                    ),
+                    DVec2::new(
+                        window.x_max + 1.5 * grid.col_length_m,
+                        window.y_max + grid.row_width_m,
+                    ),
                 );
+                let space_world = crop(&world_for_space(scenario, space), lo, hi, pad);
+                let mut region1: HashMap<(i64, i64), bool> = HashMap::new();
+                // Built on first use: its in-space moves cost about 0.3 ms.
+                let mut manoeuvre: Option<Manoeuvre> = None;
                 let mut approaches = Vec::new();
                 for (i, cell) in grid.cells.iter().enumerate() {
+                    let Some(cands) = candidates.get(i) else {
+                        continue;
+                    };
+                    let mut slot = 0usize;
                     for kind in ManoeuvreKind::ALL {
-                        let fractions: &[f64] = if kind.delta().0 == 0 {
-                            &STRAIGHT_FRACTIONS
-                        } else {
-                            &LATERAL_FRACTIONS
-                        };
-                        for &f in fractions {
-                            let end = step_pose(&grid, cell.pose, kind, f);
-                            // Ready-for-parking regions are in the aisle: an approach
-                            // does not end over the row of spaces.
-                            if !grid.holds(end) {
+                        let fractions = fractions_of(kind);
+                        let first = slot;
+                        slot += fractions.len();
+                        for c in first..slot {
+                            let Some(&Some((end, shape))) = cands.get(c) else {
                                 continue;
-                            }
+                            };
                             let local = space.world_to_local(&scenario.vehicle, end);
                             let in_window = (window.x_min..=window.x_max).contains(&local.x)
                                 && (window.y_min..=window.y_max).contains(&local.y);
                             if !in_window {
                                 continue;
                             }
-                            let Some(shape) = shape_between(kind, cell.pose, end, kappa_max)
-                            else {
-                                continue;
-                            };
-                            if manoeuvre.classify(DVec2::new(local.x, local.y)) != Region::Feasible
-                            {
-                                continue;
-                            }
-                            let mv = LotMove {
-                                kind: MoveKind::Approach(kind),
-                                gear: kind.gear(),
-                                from: Node::Cell(i),
-                                to: Node::Ready(k),
-                                start: cell.pose,
-                                end,
-                                shape,
-                            };
-                            if sweep_clear(scenario, &world, &mv) {
-                                approaches.push(mv);
+                            // Ends from different cells and fractions often coincide.
+                            let key = (
+                                (end.x * 1e3).round() as i64,
+                                (end.y * 1e3).round() as i64,
+                            );
+                            let feasible = *region1.entry(key).or_insert_with(|| {
+                                manoeuvre
+                                    .get_or_insert_with(|| {
+                                        Manoeuvre::new(
+                                            &scenario.vehicle,
+                                            &scenario.margins,
+                                            &space_world,
+                                            space,
+                                            family,
+                                        )
+                                    })
+                                    .classify(DVec2::new(local.x, local.y))
+                                    == Region::Feasible
+                            });
+                            if feasible {
+                                approaches.push(LotMove {
+                                    kind: MoveKind::Approach(kind),
+                                    gear: kind.gear(),
+                                    from: Node::Cell(i),
+                                    to: Node::Ready(k),
+                                    start: cell.pose,
+                                    end,
+                                    shape,
+                                });
                                 break;
                             }
                         }
