@@ -18,9 +18,10 @@
 //!    interval into pieces on which the aggregate is one line;
 //! 3. a BoundedSum piece is further cut where the sum crosses 1.
 //!
-//! Each line is recovered from two interior samples (at 1/3 and 2/3 of the piece),
-//! which is exact for a line and immune to the jump of a vertical edge at a piece
-//! end. On a piece `[x0, x1]` with end values `m0`, `m1`, the area is
+//! A term's line on a base interval is read from its shape at the interval's
+//! midpoint (no sampling), and on each final piece the aggregate's line is the
+//! branch that is active at the piece's midpoint, so a vertical edge at a piece
+//! end cannot leak into the piece. On a piece `[x0, x1]` with end values `m0`, `m1`, the area is
 //! `(m0 + m1)(x1 - x0)/2` and the first moment `(x1 - x0)(x0(2 m0 + m1) + x1(m0 + 2 m1))/6`,
 //! so the centroid is exact up to rounding; the bisector solves the quadratic
 //! of the cumulative area on its piece; maxima are piece ends.
@@ -54,10 +55,27 @@ struct Line {
 }
 
 impl Line {
+    /// The straight branch of the implied term active at `x`, as (slope, intercept).
     #[inline]
-    fn implied(&self, x: f64) -> f64 {
-        let mu = (self.slope * x + self.icpt).clamp(0.0, 1.0);
-        self.imp.apply(self.h, mu)
+    fn branch_at(&self, x: f64) -> (f64, f64) {
+        let l = self.slope * x + self.icpt;
+        match self.imp {
+            TNorm::Minimum => {
+                if l < self.h {
+                    (self.slope, self.icpt)
+                } else {
+                    (0.0, self.h)
+                }
+            }
+            TNorm::AlgebraicProduct => (self.h * self.slope, self.h * self.icpt),
+            TNorm::BoundedDifference => {
+                if l + self.h - 1.0 > 0.0 {
+                    (self.slope, self.icpt + self.h - 1.0)
+                } else {
+                    (0.0, 0.0)
+                }
+            }
+        }
     }
 
     /// The (up to two) lines the implied term is made of, as (slope, intercept).
@@ -143,7 +161,7 @@ fn for_each_piece(
             });
         }
     }
-    s.breaks.sort_unstable_by(f64::total_cmp);
+    insertion_sort(&mut s.breaks);
     s.breaks.dedup();
     let agg = out.aggregation;
     for bi in 1..s.breaks.len() {
@@ -213,31 +231,36 @@ fn for_each_piece(
                 }
             }
         }
-        s.cands.sort_unstable_by(f64::total_cmp);
-        s.cands.dedup();
+        if s.cands.len() > 2 {
+            insertion_sort(&mut s.cands);
+            s.cands.dedup();
+        }
         for ci in 1..s.cands.len() {
             let (x0, x1) = (s.cands[ci - 1], s.cands[ci]);
             let d = x1 - x0;
             if d <= 0.0 {
                 continue;
             }
-            let (ya, yb) = (x0 + d / 3.0, x0 + 2.0 * d / 3.0);
-            let eval = |x: f64| -> f64 {
-                let mut acc: f64 = 0.0;
-                for l in &s.lines {
-                    let v = l.implied(x);
-                    acc = match agg {
-                        SNorm::Maximum => acc.max(v),
-                        // Clamping to one is applied per piece below, exactly.
-                        _ => acc + v,
-                    };
+            // On this piece every implied term is one straight branch and the
+            // aggregate is the max (or sum) of those: read them at the midpoint.
+            let mid = x0 + 0.5 * d;
+            let (mut slope, mut icpt) = (0.0, 0.0);
+            let mut best = f64::NEG_INFINITY;
+            for l in &s.lines {
+                let (a, b) = l.branch_at(mid);
+                if agg == SNorm::Maximum {
+                    let v = a * mid + b;
+                    if v > best {
+                        best = v;
+                        (slope, icpt) = (a, b);
+                    }
+                } else {
+                    slope += a;
+                    icpt += b;
                 }
-                acc
-            };
-            let (va, vb) = (eval(ya), eval(yb));
-            let slope = (vb - va) / (yb - ya);
-            let m0 = va - slope * (ya - x0);
-            let m1 = vb + slope * (x1 - yb);
+            }
+            let m0 = slope * x0 + icpt;
+            let m1 = slope * x1 + icpt;
             if agg == SNorm::BoundedSum && (m0 > 1.0 || m1 > 1.0) {
                 if (m0 - 1.0) * (m1 - 1.0) < 0.0 {
                     let xc = x0 + (1.0 - m0) / slope;
@@ -253,6 +276,20 @@ fn for_each_piece(
     }
 }
 
+/// Sorts the short, finite lists used here (a few to a few dozen entries),
+/// where insertion sort beats the general sort.
+fn insertion_sort(v: &mut [f64]) {
+    for i in 1..v.len() {
+        let x = v[i];
+        let mut j = i;
+        while j > 0 && v[j - 1] > x {
+            v[j] = v[j - 1];
+            j -= 1;
+        }
+        v[j] = x;
+    }
+}
+
 /// Defuzzifies; `None` when the aggregate has no area (or no maximum above zero).
 pub(crate) fn defuzzify(
     out: &OutputVariable,
@@ -261,13 +298,14 @@ pub(crate) fn defuzzify(
 ) -> Option<f64> {
     match out.defuzzifier {
         Defuzzifier::Centroid => {
-            let (mut area, mut moment) = (0.0, 0.0);
+            // Twice the area and six times the moment: one division at the end.
+            let (mut area2, mut moment6) = (0.0, 0.0);
             for_each_piece(out, acts, s, |x0, x1, m0, m1| {
                 let w = x1 - x0;
-                area += 0.5 * (m0 + m1) * w;
-                moment += w * (x0 * (2.0 * m0 + m1) + x1 * (m0 + 2.0 * m1)) / 6.0;
+                area2 += (m0 + m1) * w;
+                moment6 += w * (x0 * (2.0 * m0 + m1) + x1 * (m0 + 2.0 * m1));
             });
-            (area > 0.0).then(|| (moment / area).clamp(out.min, out.max))
+            (area2 > 0.0).then(|| (moment6 / (3.0 * area2)).clamp(out.min, out.max))
         }
         Defuzzifier::Bisector => {
             let mut area = 0.0;
