@@ -49,21 +49,30 @@ pub struct Engine {
     by_first_leaf: Vec<Vec<FlatRule>>,
     /// Rules with OR/NOT, evaluated on their tree (block, rule).
     tree_rules: Vec<(usize, usize)>,
-    /// Flat indices into `Scratch::mu` for the flat rules' leaves.
-    leaves: Vec<usize>,
+    /// Consequents (output, term) of the flat rules.
+    flat_cons: Vec<(usize, usize)>,
+    /// Per output: whether its aggregation is Maximum (activations merge by term).
+    merge: Vec<bool>,
     scratch: Scratch,
 }
 
-/// A conjunction-only rule: its leaves are `leaves[start..start + len]`.
-/// Flattening and the first-leaf index matter for speed: walking every rule's
-/// tree was most of the evaluation time of a 7x7 rule base.
+/// A conjunction-only rule of an enabled block with at most `MAX_FLAT` leaves,
+/// copied into one compact record (operators, weight, leaf indices, and its
+/// consequents as a range of `flat_cons`). Flattening and the first-leaf index
+/// matter for speed: walking every rule's tree was most of the evaluation time
+/// of a 7x7 rule base.
 #[derive(Debug, Clone, Copy)]
 struct FlatRule {
-    block: usize,
-    rule: usize,
-    start: usize,
-    len: usize,
+    leaves: [usize; MAX_FLAT],
+    n: usize,
+    conj: TNorm,
+    implication: TNorm,
+    weight: f64,
+    cons_start: usize,
+    cons_len: usize,
 }
+
+const MAX_FLAT: usize = 4;
 
 #[derive(Debug, Clone, Default)]
 struct Scratch {
@@ -101,7 +110,8 @@ impl Engine {
             offsets: Vec::new(),
             by_first_leaf: Vec::new(),
             tree_rules: Vec::new(),
-            leaves: Vec::new(),
+            flat_cons: Vec::new(),
+            merge: Vec::new(),
             scratch: Scratch::default(),
         };
         e.validate()?;
@@ -186,29 +196,44 @@ impl Engine {
             self.offsets.push(n);
             n += v.terms.len();
         }
-        self.leaves.clear();
         self.tree_rules.clear();
+        self.flat_cons.clear();
+        self.merge = self
+            .outputs
+            .iter()
+            .map(|v| v.aggregation == SNorm::Maximum)
+            .collect();
         self.by_first_leaf = vec![Vec::new(); n];
+        let mut leaves = Vec::new();
         for (bi, b) in self.blocks.iter().enumerate() {
+            if !b.enabled {
+                continue;
+            }
             for (ri, r) in b.rules.iter().enumerate() {
-                let start = self.leaves.len();
-                let flat = flatten(&r.antecedent, &self.offsets, &mut self.leaves);
-                match self.leaves.get(start) {
+                leaves.clear();
+                let flat = flatten(&r.antecedent, &self.offsets, &mut leaves)
+                    && (1..=MAX_FLAT).contains(&leaves.len());
+                match leaves.first() {
                     Some(&first) if flat && first < n => {
-                        let fr = FlatRule {
-                            block: bi,
-                            rule: ri,
-                            start,
-                            len: self.leaves.len() - start,
+                        let mut fr = FlatRule {
+                            leaves: [0; MAX_FLAT],
+                            n: leaves.len(),
+                            conj: b.conjunction.unwrap_or(TNorm::Minimum),
+                            implication: b.implication,
+                            weight: r.weight,
+                            cons_start: self.flat_cons.len(),
+                            cons_len: r.consequents.len(),
                         };
+                        for (slot, &l) in fr.leaves.iter_mut().zip(&leaves) {
+                            *slot = l;
+                        }
+                        self.flat_cons
+                            .extend(r.consequents.iter().map(|c| (c.output, c.term)));
                         if let Some(list) = self.by_first_leaf.get_mut(first) {
                             list.push(fr);
                         }
                     }
-                    _ => {
-                        self.leaves.truncate(start);
-                        self.tree_rules.push((bi, ri));
-                    }
+                    _ => self.tree_rules.push((bi, ri)),
                 }
             }
         }
@@ -334,30 +359,34 @@ impl Engine {
         for a in &mut s.acts {
             a.clear();
         }
-        for (i, list) in self.by_first_leaf.iter().enumerate() {
-            if s.mu.get(i).is_none_or(|&m| m <= 0.0) {
+        for (list, &m0) in self.by_first_leaf.iter().zip(&s.mu) {
+            if m0 <= 0.0 {
                 continue;
             }
             for fr in list {
-                let Some(b) = self.blocks.get(fr.block) else {
-                    continue;
-                };
-                if !b.enabled {
-                    continue;
-                }
-                let conj = b.conjunction.unwrap_or(TNorm::Minimum);
                 let mut deg = 1.0;
-                for &li in self.leaves.get(fr.start..fr.start + fr.len).unwrap_or(&[]) {
+                for &li in fr.leaves.iter().take(fr.n) {
                     // Every t-norm has T(0, x) = 0: stop at the first zero.
                     let m = s.mu.get(li).copied().unwrap_or(0.0);
                     if m <= 0.0 {
                         deg = 0.0;
                         break;
                     }
-                    deg = conj.apply(deg, m);
+                    deg = fr.conj.apply(deg, m);
                 }
-                if let Some(r) = b.rules.get(fr.rule) {
-                    activate(&mut s.acts, &self.outputs, b, r, deg);
+                let deg = deg * fr.weight;
+                if deg <= 0.0 {
+                    continue;
+                }
+                let cons = self
+                    .flat_cons
+                    .get(fr.cons_start..fr.cons_start + fr.cons_len)
+                    .unwrap_or(&[]);
+                for &(o, t) in cons {
+                    let merge = self.merge.get(o).copied().unwrap_or(false);
+                    if let Some(list) = s.acts.get_mut(o) {
+                        push_activation(list, merge, t, deg, fr.implication);
+                    }
                 }
             }
         }
@@ -369,7 +398,7 @@ impl Engine {
             let disj = b.disjunction.unwrap_or(SNorm::Maximum);
             if let Some(r) = b.rules.get(ri) {
                 let deg = fire(&r.antecedent, &s.mu, &self.offsets, conj, disj);
-                activate(&mut s.acts, &self.outputs, b, r, deg);
+                activate(&mut s.acts, &self.merge, b, r, deg);
             }
         }
         for ((v, acts), out) in self.outputs.iter().zip(&s.acts).zip(&mut s.outcomes) {
@@ -403,10 +432,10 @@ impl Engine {
     }
 }
 
-/// Records the conclusions of rule `r` of block `b` fired to `fired` (before weight).
+/// Records the conclusions of tree rule `r` of block `b` fired to `fired` (before weight).
 fn activate(
     acts: &mut [Vec<Activation>],
-    outputs: &[OutputVariable],
+    merge: &[bool],
     b: &RuleBlock,
     r: &crate::rule::Rule,
     fired: f64,
@@ -416,27 +445,37 @@ fn activate(
         return;
     }
     for c in &r.consequents {
-        let Some(list) = acts.get_mut(c.output) else {
-            continue;
-        };
-        let merge = outputs
-            .get(c.output)
-            .is_some_and(|v| v.aggregation == SNorm::Maximum);
-        let existing = if merge {
-            list.iter_mut()
-                .find(|a| a.term == c.term && a.implication == b.implication)
-        } else {
-            None
-        };
-        match existing {
-            Some(a) => a.degree = a.degree.max(deg),
-            None => list.push(Activation {
-                term: c.term,
-                degree: deg,
-                implication: b.implication,
-            }),
+        let m = merge.get(c.output).copied().unwrap_or(false);
+        if let Some(list) = acts.get_mut(c.output) {
+            push_activation(list, m, c.term, deg, b.implication);
         }
     }
+}
+
+/// Adds one activation; with Maximum aggregation the same term (and implication)
+/// keeps only its largest degree, which gives the same aggregate.
+#[inline]
+fn push_activation(
+    list: &mut Vec<Activation>,
+    merge: bool,
+    term: usize,
+    degree: f64,
+    implication: TNorm,
+) {
+    if merge {
+        if let Some(a) = list
+            .iter_mut()
+            .find(|a| a.term == term && a.implication == implication)
+        {
+            a.degree = a.degree.max(degree);
+            return;
+        }
+    }
+    list.push(Activation {
+        term,
+        degree,
+        implication,
+    });
 }
 
 /// Appends the mu indices of an AND-chain of leaves; false if the tree has OR/NOT.
