@@ -190,6 +190,9 @@ fn print_route_set(set: &RouteSet) {
         if s.cut_by_count {
             note.push(format!("{} found, showing {}", s.found, s.routes.len()));
         }
+        if s.cut_by_length {
+            note.push("length bound below shortest + extra".to_string());
+        }
         if s.cut_by_enumeration {
             note.push("too many to enumerate: bound lowered".to_string());
         }

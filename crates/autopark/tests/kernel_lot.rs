@@ -204,7 +204,19 @@ fn bounds_are_reported_when_they_cut() {
         .all(|s| s.routes.len() == 1 && s.routes[0].len() == s.shortest_len));
     let unbounded = kernel().routes().unwrap();
     let s2 = unbounded.for_space("S2").unwrap();
-    assert!(!s2.cut_by_enumeration);
+    assert!(!s2.cut_by_enumeration && !s2.cut_by_length);
+    // S4 is 6 firings away: a length bound of 7 keeps only one extra firing.
+    let short = kernel()
+        .with_limits(RouteLimits {
+            max_len: 7,
+            ..RouteLimits::default()
+        })
+        .routes()
+        .unwrap();
+    let s4 = short.for_space("S4").unwrap();
+    assert_eq!((s4.shortest_len, s4.max_len), (6, 7));
+    assert!(s4.cut_by_length);
+    assert!(s4.routes.iter().all(|r| r.len() <= 7));
     assert_eq!(s2.max_len, s2.shortest_len + 2);
 }
 

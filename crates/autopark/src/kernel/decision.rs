@@ -144,6 +144,16 @@ impl LotRoute {
 }
 
 /// The maximal runs of one gear in a list of gears.
+///
+/// ```
+/// use autopark::kernel::gear_runs;
+/// use autopark::path::Gear::{Forward, Reverse};
+/// // The paper's P8 -T3-> P4 -T5-> P5 -park-> PG: reverse, forward, reverse.
+/// let runs = gear_runs(&[Reverse, Forward, Reverse]);
+/// assert_eq!(runs.len(), 3); // two gear changes
+/// let runs = gear_runs(&[Forward, Forward, Reverse]);
+/// assert_eq!((runs[0].transitions, runs[1].transitions), (2, 1));
+/// ```
 pub fn gear_runs(gears: &[Gear]) -> Vec<GearRun> {
     let mut runs: Vec<GearRun> = Vec::new();
     for &g in gears {
@@ -174,6 +184,9 @@ pub struct SpaceRoutes {
     pub max_len: usize,
     /// True when more routes were found than returned.
     pub cut_by_count: bool,
+    /// True when `max_len` in [`RouteLimits`] kept the enumeration below
+    /// `shortest + extra_len` firings.
+    pub cut_by_length: bool,
     /// True when the enumeration was limited to fewer firings than
     /// `shortest + extra_len` (or to the shortest route alone) because too many
     /// candidates could exist.
@@ -382,6 +395,7 @@ impl Kernel {
                 cut_by_count: found > routes.len(),
                 found,
                 max_len: used,
+                cut_by_length: wanted < l0 + self.limits.extra_len,
                 cut_by_enumeration,
                 routes,
             });
