@@ -160,3 +160,41 @@ fn missing_operator_is_refused() {
     let err = Engine::new("e", ins, outs, vec![block]).unwrap_err();
     assert!(err.to_string().contains("no conjunction"), "{err}");
 }
+
+#[test]
+fn long_conjunctions_and_disabled_parts() {
+    // Five inputs, degree = input value; a five-leaf AND (evaluated on its tree, past
+    // the flat fast path) gives min = 0.2, product 0.9*0.8*0.7*0.6*0.2.
+    let ramp = Membership::right_shoulder(0.0, 1.0);
+    let names = ["a", "b", "c", "d", "e"];
+    let ins: Vec<InputVariable> = names
+        .iter()
+        .map(|n| InputVariable::new(*n, 0.0, 1.0, vec![Term::new("p", ramp.clone())]))
+        .collect();
+    let mut out = OutputVariable::new("y", 0.0, 1.0, vec![Term::new("up", ramp)]);
+    out.defuzzifier = Defuzzifier::SmallestOfMaximum;
+    out.default = -1.0;
+    let outs = vec![out];
+    let rule = "if a is p and b is p and c is p and d is p and e is p then y is up";
+    let x = [0.9, 0.8, 0.7, 0.6, 0.2];
+    for (conj, want) in [
+        (TNorm::Minimum, 0.2),
+        (TNorm::AlgebraicProduct, 0.9 * 0.8 * 0.7 * 0.6 * 0.2),
+    ] {
+        let mut b = RuleBlock::parse_mamdani("r", &[rule], &ins, &outs).unwrap();
+        b.conjunction = Some(conj);
+        let mut e = Engine::new("long", ins.clone(), outs.clone(), vec![b]).unwrap();
+        close(e.evaluate(&x).unwrap()[0].value, want);
+        // a disabled block never fires
+        e.modify(|_, _, blocks| blocks[0].enabled = false).unwrap();
+        let o = e.evaluate(&x).unwrap()[0];
+        assert!(!o.fired && o.value == -1.0);
+        // a disabled input has all memberships zero
+        e.modify(|ins, _, blocks| {
+            blocks[0].enabled = true;
+            ins[4].enabled = false;
+        })
+        .unwrap();
+        assert!(!e.evaluate(&x).unwrap()[0].fired);
+    }
+}
