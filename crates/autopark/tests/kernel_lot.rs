@@ -328,3 +328,62 @@ fn lot_net_without_the_kernel() {
         "C3_1=1 Free_S2=1 Free_S4=1 Free_S5=1 Free_S7=1"
     );
 }
+
+/// The paper lot turned by `deg` about the origin: every point, heading and the
+/// start. Nothing in the lot net may depend on the aisle running along x.
+fn rotated_paper_lot(deg: f64) -> Scenario {
+    use autopark::scenario::ScenarioFile;
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-lot.toml");
+    let text = std::fs::read_to_string(p).unwrap();
+    let mut raw: ScenarioFile = toml::from_str(&text).unwrap();
+    let (s, c) = deg.to_radians().sin_cos();
+    let turn = |q: [f64; 2]| [c * q[0] - s * q[1], s * q[0] + c * q[1]];
+    raw.drivable = raw.drivable.iter().map(|&q| turn(q)).collect();
+    for o in &mut raw.obstacles {
+        o.polygon = o.polygon.iter().map(|&q| turn(q)).collect();
+    }
+    for sp in &mut raw.spaces {
+        sp.center = turn(sp.center);
+        sp.heading_deg += deg;
+    }
+    let [x, y] = turn([raw.start.x, raw.start.y]);
+    raw.start.x = x;
+    raw.start.y = y;
+    raw.start.theta_deg += deg;
+    Scenario::from_file(raw, "paper-lot turned").unwrap()
+}
+
+#[test]
+fn a_turned_lot_gives_the_same_net() {
+    let base = kernel();
+    for deg in [90.0, 37.0] {
+        let turned = Kernel::new(&rotated_paper_lot(deg)).unwrap();
+        let (a, b) = (base.lot(), turned.lot());
+        assert_eq!(a.grid().cols, b.grid().cols);
+        assert_eq!(a.grid().blocked, b.grid().blocked);
+        let ids = |k: &Kernel| -> Vec<String> {
+            k.lot().transitions().iter().map(|t| t.id.clone()).collect()
+        };
+        assert_eq!(ids(&base), ids(&turned));
+        // Waypoints turn with the lot.
+        for (ta, tb) in a.transitions().iter().zip(b.transitions()) {
+            let e = ta.step.end;
+            let (sn, cs) = f64::to_radians(deg).sin_cos();
+            let expect = DVec2::new(cs * e.x - sn * e.y, sn * e.x + cs * e.y);
+            assert!(
+                (tb.step.end.position() - expect).length() < 1e-6,
+                "{}",
+                ta.id
+            );
+        }
+        let (ra, rb) = (base.routes().unwrap(), turned.routes().unwrap());
+        assert_eq!(ra.markings, rb.markings);
+        let names = |r: &autopark::kernel::RouteSet| -> Vec<Vec<String>> {
+            r.all_routes()
+                .iter()
+                .map(|x| x.transitions.clone())
+                .collect()
+        };
+        assert_eq!(names(&ra), names(&rb));
+    }
+}
