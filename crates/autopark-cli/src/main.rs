@@ -5,6 +5,8 @@ mod net;
 mod paths;
 mod plot;
 mod regions;
+mod report;
+mod run;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
@@ -27,6 +29,10 @@ enum Command {
     Paths(paths::Args),
     /// Build the decision kernel's Petri net (lot net, or --demo-case), export PNML/DOT and routes.
     Net(net::Args),
+    /// Simulate a scenario: plan, drive, apply events, re-plan; write run.json, trajectory.csv, report.html.
+    Run(run::RunArgs),
+    /// Run the paper's movie 3 (a space taken while driving) and write its report to out/demo.
+    Demo(run::DemoArgs),
 }
 
 fn main() {
@@ -36,6 +42,8 @@ fn main() {
         Command::Regions(a) => regions::run(a),
         Command::Paths(a) => paths::run(a),
         Command::Net(a) => net::run(a),
+        Command::Run(a) => run::run(a),
+        Command::Demo(a) => run::demo(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

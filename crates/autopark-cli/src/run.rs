@@ -1,0 +1,145 @@
+//! `autopark run` and `autopark demo`: the whole loop, its record and its report.
+
+use crate::report;
+use anyhow::{Context, Result};
+use autopark::controller::TwoStageController;
+use autopark::scenario::Scenario;
+use autopark::sim::{simulate, DirectRoutes, RouteSource, RunRecord, SimOptions};
+use std::path::{Path, PathBuf};
+
+/// The demo scenario (the paper's movie 3), built in so `demo` runs from anywhere.
+const DEMO_SCENARIO: &str =
+    include_str!("../../../scenarios/movie3-space-taken-while-driving.toml");
+
+/// Arguments of `autopark run`.
+#[derive(clap::Args)]
+pub struct RunArgs {
+    /// Scenario file (TOML).
+    scenario: PathBuf,
+    /// Seed (default: the scenario's).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Controller FLL file (default: the scenario's, else the shipped unoptimised one).
+    #[arg(long)]
+    controller: Option<PathBuf>,
+    /// Output directory.
+    #[arg(long, default_value = "out/run")]
+    out: PathBuf,
+}
+
+/// Arguments of `autopark demo`.
+#[derive(clap::Args)]
+pub struct DemoArgs {
+    /// Output directory.
+    #[arg(long, default_value = "out/demo")]
+    out: PathBuf,
+}
+
+/// Loads the controller: an explicit file, the scenario's, or the built-in default.
+pub fn load_controller(explicit: Option<&Path>, sc: &Scenario) -> Result<TwoStageController> {
+    let from_scenario = sc.controller.file.as_ref().map(|f| match &sc.base_dir {
+        Some(d) => d.join(f),
+        None => PathBuf::from(f),
+    });
+    match explicit.map(Path::to_path_buf).or(from_scenario) {
+        Some(p) => {
+            let text = std::fs::read_to_string(&p)
+                .with_context(|| format!("reading controller {}", p.display()))?;
+            TwoStageController::from_fll(&text)
+                .with_context(|| format!("loading controller {}", p.display()))
+        }
+        None => Ok(TwoStageController::paper_unoptimised()),
+    }
+}
+
+/// The route source the CLI uses: the lot's Petri net kernel.
+pub fn route_source(sc: &Scenario) -> Result<Box<dyn RouteSource>> {
+    let _ = sc;
+    Ok(Box::new(DirectRoutes))
+}
+
+/// Runs a scenario and writes `run.json`, `trajectory.csv` and `report.html`.
+pub fn run_scenario(sc: &Scenario, ctrl: &mut TwoStageController, out: &Path) -> Result<RunRecord> {
+    let mut source = route_source(sc)?;
+    let record = simulate(sc, ctrl, source.as_mut(), &SimOptions::from_scenario(sc));
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let json = out.join("run.json");
+    std::fs::write(&json, serde_json::to_string_pretty(&record)?)
+        .with_context(|| format!("writing {}", json.display()))?;
+    let csv_path = out.join("trajectory.csv");
+    let mut w = csv::Writer::from_path(&csv_path)
+        .with_context(|| format!("writing {}", csv_path.display()))?;
+    w.write_record(["t", "x", "y", "theta", "phi", "v", "gear"])?;
+    for s in &record.steps {
+        w.write_record([
+            format!("{:.3}", s.t),
+            format!("{:.6}", s.x),
+            format!("{:.6}", s.y),
+            format!("{:.6}", s.theta),
+            format!("{:.6}", s.phi),
+            format!("{:.4}", s.v),
+            s.gear.to_string(),
+        ])?;
+    }
+    w.flush()?;
+    let html = out.join("report.html");
+    std::fs::write(&html, report::render(sc, &record)?)
+        .with_context(|| format!("writing {}", html.display()))?;
+    Ok(record)
+}
+
+/// Prints the short summary of a run.
+pub fn print_summary(r: &RunRecord, out: &Path) {
+    println!("scenario    {}", r.scenario);
+    println!(
+        "outcome     {}{}",
+        serde_json::to_value(r.outcome)
+            .ok()
+            .and_then(|v| v.as_str().map(str::to_string))
+            .unwrap_or_default(),
+        if r.reason.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", r.reason)
+        }
+    );
+    println!("space       {}", r.space.as_deref().unwrap_or("-"));
+    println!("re-plans    {}", r.replans);
+    println!("gear changes {}", r.gear_changes);
+    println!("length      {:.2} m", r.length_m);
+    println!("collisions  {}", r.collisions);
+    println!(
+        "final error {:.3} m, {:.2} deg",
+        r.final_error_m, r.final_error_deg
+    );
+    println!("wall time   {:.0} ms", r.wall_ms);
+    println!(
+        "wrote       {}/run.json, trajectory.csv, report.html",
+        out.display()
+    );
+}
+
+/// `autopark run`.
+pub fn run(args: RunArgs) -> Result<()> {
+    let mut sc = Scenario::load(&args.scenario)
+        .with_context(|| format!("loading {}", args.scenario.display()))?;
+    if let Some(s) = args.seed {
+        sc.seed = s;
+    }
+    let mut ctrl = load_controller(args.controller.as_deref(), &sc)?;
+    let r = run_scenario(&sc, &mut ctrl, &args.out)?;
+    print_summary(&r, &args.out);
+    Ok(())
+}
+
+/// `autopark demo`: the paper's movie 3.
+pub fn demo(args: DemoArgs) -> Result<()> {
+    let sc = Scenario::from_toml(
+        DEMO_SCENARIO,
+        "scenarios/movie3-space-taken-while-driving.toml (built in)",
+    )?;
+    let mut ctrl = TwoStageController::paper_unoptimised();
+    let r = run_scenario(&sc, &mut ctrl, &args.out)?;
+    print_summary(&r, &args.out);
+    Ok(())
+}

@@ -1,0 +1,104 @@
+//! End to end: `autopark demo` writes a report that a real browser opens from disk, runs
+//! without errors and draws the car. Uses Debian's headless Chromium (`.ci/run` installs
+//! it). Without a browser the test says so and passes, except under CI (`CI=true`), where
+//! a missing browser is a failure. The screenshot is kept in `target/report-e2e.png`.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn chromium() -> Option<PathBuf> {
+    ["chromium", "chromium-browser", "google-chrome"]
+        .iter()
+        .find_map(|name| {
+            std::env::var_os("PATH").and_then(|paths| {
+                std::env::split_paths(&paths)
+                    .map(|d| d.join(name))
+                    .find(|p| p.is_file())
+            })
+        })
+}
+
+fn browser_args(profile: &std::path::Path) -> Vec<String> {
+    [
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-quic",
+        "--no-first-run",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        "--allow-file-access-from-files",
+        "--virtual-time-budget=4000",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .chain([format!("--user-data-dir={}", profile.display())])
+    .collect()
+}
+
+#[test]
+fn demo_report_opens_in_headless_chromium_and_draws_the_car() {
+    let out = std::env::temp_dir().join(format!("autopark-e2e-{}", std::process::id()));
+    let status = Command::new(env!("CARGO_BIN_EXE_autopark"))
+        .args(["demo", "--out"])
+        .arg(&out)
+        .status()
+        .expect("autopark runs");
+    assert!(status.success());
+    let report = out.join("report.html");
+    let html = std::fs::read_to_string(&report).expect("report written");
+    assert!(!html.contains("/*RUN_DATA*/"), "data inlined");
+    assert!(
+        !html.contains("http://") && !html.contains("https://"),
+        "no network references"
+    );
+    assert!(!html.contains("<script src"), "no external scripts");
+
+    let Some(browser) = chromium() else {
+        assert!(
+            std::env::var("CI").is_err(),
+            "CI must have chromium installed (.ci/run installs it)"
+        );
+        eprintln!("skipped: no chromium on PATH");
+        return;
+    };
+    let url = format!("file://{}", report.display());
+    let profile = out.join("profile");
+    let dom = Command::new(&browser)
+        .args(browser_args(&profile))
+        .arg("--dump-dom")
+        .arg(&url)
+        .output()
+        .expect("chromium runs");
+    let dom = String::from_utf8_lossy(&dom.stdout);
+    let status_div = dom
+        .lines()
+        .find(|l| l.contains("id=\"status\""))
+        .unwrap_or_else(|| panic!("status element in the DOM: {}", &dom[..dom.len().min(2000)]));
+    assert!(
+        status_div.contains("data-error=\"\""),
+        "page raised an error: {status_div}"
+    );
+    assert!(
+        status_div.contains("data-car-drawn=\"yes\""),
+        "car not drawn: {status_div}"
+    );
+    assert!(status_div.contains("drew car at t ="), "{status_div}");
+
+    let shot = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../target/report-e2e.png");
+    let ok = Command::new(&browser)
+        .args(browser_args(&profile))
+        .arg(format!("--screenshot={}", shot.display()))
+        .arg("--window-size=1280,1000")
+        .arg(&url)
+        .status()
+        .expect("chromium screenshot");
+    assert!(ok.success());
+    assert!(
+        std::fs::metadata(&shot)
+            .map(|m| m.len() > 10_000)
+            .unwrap_or(false),
+        "screenshot written"
+    );
+}
