@@ -16,6 +16,10 @@ Usage:
   cargo run -q -p autopark --example controller_grid > /tmp/grid.csv
   /tmp/skf/bin/python scripts/skfuzzy_check.py controllers/paper-unoptimised.fll /tmp/grid.csv
 Exit status 1 if any difference exceeds 0.5 % of the output range.
+
+If pyfuzzylite is installed too (`pip install pyfuzzylite`), the script also loads
+the FLL file with fuzzylite's own FllImporter and compares fuzzylite's two-pass
+evaluation (stage 1, copy theta_e into theta_e_in, stage 2) on the same grid.
 """
 import csv
 import sys
@@ -100,6 +104,35 @@ class Stage:
         return float(fuzz.defuzz(self.universe, agg, "centroid"))
 
 
+def fuzzylite_check(fll, grid):
+    """Optional: the FLL file read by pyfuzzylite itself (True if absent)."""
+    try:
+        import fuzzylite as fl
+    except ImportError:
+        print("pyfuzzylite not installed: FLL import check skipped")
+        return True
+    with open(fll) as f:
+        engine = fl.FllImporter().from_string(f.read())
+    var = engine.input_variable
+    worst = {1: 0.0, 2: 0.0}
+    with open(grid) as f:
+        for row in csv.DictReader(f):
+            k, x1, x2, ours = int(row["stage"]), float(row["x1"]), float(row["x2"]), float(row["output"])
+            if k == 1:
+                values, out, rng = {"u1": x1, "u2": x2, "d_e": 10.0, "theta_e_in": 0.0}, "theta_e", 360.0
+            else:
+                values, out, rng = {"u1": 0.0, "u2": 0.0, "d_e": x1, "theta_e_in": x2}, "phi", 90.0
+            for name, v in values.items():
+                var(name).value = v
+            engine.process()
+            ref = float(np.asarray(engine.output_variable(out).value).reshape(-1)[0])
+            worst[k] = max(worst[k], 100.0 * abs(ref - ours) / rng)
+    print(f"pyfuzzylite {fl.__version__} loaded the FLL file ({len(engine.rule_blocks)} rule blocks, "
+          f"{sum(len(b.rules) for b in engine.rule_blocks)} rules); max |autopark - fuzzylite| = "
+          f"{worst[1]:.2e} % (stage 1), {worst[2]:.2e} % (stage 2) of range (fuzzylite samples the centroid at 1000 points)")
+    return max(worst.values()) <= LIMIT_PERCENT
+
+
 def main():
     fll, grid = sys.argv[1], sys.argv[2]
     variables, blocks = parse_fll(fll)
@@ -122,6 +155,7 @@ def main():
         print(f"{name}: {count[k]} points, max |autopark - skfuzzy| = {pct:.3e} % of range"
               + (f" at x1={at[0]}, x2={at[1]} (ours {at[2]:.6f}, skfuzzy {at[3]:.6f})" if at else ""))
         ok &= pct <= LIMIT_PERCENT
+    ok &= fuzzylite_check(fll, grid)
     # Time one two-stage evaluation in scikit-fuzzy (same functions as above).
     rng = np.random.default_rng(1)
     samples = [(rng.uniform(-180, 180), rng.uniform(-180, 180), rng.uniform(0, 30)) for _ in range(200)]
