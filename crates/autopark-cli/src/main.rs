@@ -1,12 +1,17 @@
 //! `autopark`: plan, check, simulate and draw autonomous parking.
 
 mod check;
+mod drive;
+mod fuzzy_cmd;
 mod net;
 mod paths;
+mod plan;
 mod plot;
 mod regions;
 mod report;
 mod run;
+mod tpcap;
+mod tune;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
@@ -33,6 +38,16 @@ enum Command {
     Run(run::RunArgs),
     /// Run the paper's movie 3 (a space taken while driving) and write its report to out/demo.
     Demo(run::DemoArgs),
+    /// Evaluate or export a fuzzy engine file (FLL or FCL).
+    Fuzzy(fuzzy_cmd::Args),
+    /// Drive one goal-seeking run of the fuzzy controller (Figs. 19, 21).
+    Drive(drive::Args),
+    /// Tune the controller's membership functions by GA (Eqs. 16-18; Figs. 19-21).
+    Tune(tune::Args),
+    /// Plan a path by GA from the scenario's start (Eq. 11; Fig. 26).
+    Plan(plan::Args),
+    /// Solve a TPCAP benchmark case with hybrid A*; write run.json, trajectory.csv, solution.csv.
+    Tpcap(tpcap::Args),
 }
 
 fn main() {
@@ -44,6 +59,11 @@ fn main() {
         Command::Net(a) => net::run(a),
         Command::Run(a) => run::run(a),
         Command::Demo(a) => run::demo(a),
+        Command::Fuzzy(a) => fuzzy_cmd::run(a),
+        Command::Drive(a) => drive::run(a),
+        Command::Tune(a) => tune::run(a),
+        Command::Plan(a) => plan::run(a),
+        Command::Tpcap(a) => tpcap::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");
