@@ -106,8 +106,11 @@ fn check_fig22(x_e: f64, y_e: f64, theta_deg: f64) {
     )
     .unwrap();
     let steps = r.steps().count();
+    let pure = &r.segments[0];
     println!(
-        "Fig. 22 from ({x_e}, {y_e}, {theta_deg} deg): reached {}, final {:.4} m / {:.3} deg, max deviation {:.3} m, {} correction(s), {} steps",
+        "Fig. 22 from ({x_e}, {y_e}, {theta_deg} deg): end of the reference {:.3} m / {:.2} deg; after corrections: reached {}, final {:.4} m / {:.3} deg, max deviation {:.3} m, {} correction(s), {} steps",
+        pure.final_distance_m,
+        pure.final_heading_error_rad.to_degrees(),
         r.reached,
         r.final_distance_m,
         r.final_heading_error_rad.to_degrees(),

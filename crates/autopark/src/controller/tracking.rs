@@ -65,11 +65,11 @@ impl Default for TrackOptions {
         TrackOptions {
             drive: DriveOptions::default(),
             final_tolerance: Tolerance::at_space(),
-            look_ahead_m: 3.0,
+            look_ahead_m: 2.0,
             extend_past_end: true,
             heading_point_fraction: 0.0,
             max_corrections: 4,
-            correction_length_m: 5.0,
+            correction_length_m: 4.0,
         }
     }
 }
