@@ -29,7 +29,10 @@
 //!   rule: if x is lo then y is lo
 //! ```
 //!
-//! `#` starts a comment. Numbers are written with Rust's shortest round-trip
+//! Not supported (refused with a line-numbered error): term heights (fuzzylite's
+//! optional last term parameter), hedges other than `not` (`very`, `somewhat`...),
+//! activation methods other than `General`, `lock-previous: true`, other term
+//! shapes and norms. `#` starts a comment. Numbers are written with Rust's shortest round-trip
 //! formatting, so write -> read gives back bit-identical parameters. `default:
 //! nan` (common in fuzzylite files) is refused: this engine never reports NaN.
 
