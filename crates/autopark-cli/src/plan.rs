@@ -1,0 +1,383 @@
+//! `autopark plan`: one GA path plan (paper §3.3, Eq. 11) from the scenario's
+//! start, with the paper's Fig. 26 (convergence) and the chosen path on the lot.
+
+use crate::drive::{car_outline, pe};
+use crate::plot::{bounds, draw_lot, init_font, size_for};
+use anyhow::{bail, Context, Result};
+use autopark::optimiser::{space_caches, GenerationRecord, Optimiser, OptimiserConfig, Plan};
+use autopark::path::Gear;
+use autopark::scenario::Scenario;
+use autopark::sim::{SegmentRecord, VehicleRecord, WorldRecord};
+use plotters::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `autopark plan`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Scenario file (TOML).
+    scenario: PathBuf,
+    /// Eq. 11 weights W1,W2,W3 of length, gear changes and summed steering
+    /// (default: the scenario's).
+    #[arg(long, allow_hyphen_values = true)]
+    weights: Option<String>,
+    /// GA population (default: the scenario's; at least 2).
+    #[arg(long)]
+    population: Option<usize>,
+    /// GA generations (default: the scenario's; at least 1).
+    #[arg(long)]
+    generations: Option<usize>,
+    /// GA seed (default: the scenario's).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Output directory.
+    #[arg(long, default_value = "out/plan")]
+    out: PathBuf,
+}
+
+/// `plan.json`: the chosen plan with what a viewer needs to draw it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlanFile {
+    /// Target space id.
+    pub space: String,
+    /// The kernel's transitions of the chosen route.
+    pub route: Vec<String>,
+    /// D, metres.
+    pub length_m: f64,
+    /// N_g.
+    pub gear_changes: usize,
+    /// Sum |phi| over samples every 0.5 m, radians.
+    pub steer_sum_rad: f64,
+    /// Eq. 11 fitness within the final population.
+    pub fitness: f64,
+    /// The path: gear and poses `[x, y, theta]` per segment.
+    pub segments: Vec<SegmentRecord>,
+    /// The car.
+    pub vehicle: VehicleRecord,
+    /// Obstacles, occupied spaces included.
+    pub world: WorldRecord,
+}
+
+/// Parses `--weights W1,W2,W3`: three finite non-negative numbers, not all zero.
+pub fn parse_weights(s: &str) -> Result<[f64; 3]> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    let [a, b, c] = parts.as_slice() else {
+        bail!("--weights {s}: expected three numbers W1,W2,W3");
+    };
+    let mut w = [0.0; 3];
+    for (slot, (i, v)) in w.iter_mut().zip([a, b, c].iter().enumerate()) {
+        let x: f64 = v
+            .parse()
+            .ok()
+            .filter(|x: &f64| x.is_finite() && *x >= 0.0)
+            .with_context(|| {
+                format!(
+                    "--weights {s}: W{} = `{v}` is not a finite number >= 0",
+                    i + 1
+                )
+            })?;
+        *slot = x;
+    }
+    if w.iter().all(|&x| x == 0.0) {
+        bail!("--weights {s}: at least one weight must be positive");
+    }
+    Ok(w)
+}
+
+fn config(args: &Args, sc: &Scenario) -> Result<OptimiserConfig> {
+    let mut cfg = OptimiserConfig::from_scenario(sc);
+    if let Some(w) = &args.weights {
+        cfg.weights = parse_weights(w)?;
+    }
+    if let Some(p) = args.population {
+        cfg.population = p;
+    }
+    if let Some(g) = args.generations {
+        cfg.generations = g;
+    }
+    if let Some(s) = args.seed {
+        cfg.seed = s;
+    }
+    if cfg.population < 2 {
+        bail!("--population {}: must be at least 2", cfg.population);
+    }
+    if cfg.generations < 1 {
+        bail!("--generations {}: must be at least 1", cfg.generations);
+    }
+    Ok(cfg)
+}
+
+/// `autopark plan`.
+pub fn run(args: Args) -> Result<()> {
+    let sc = Scenario::load(&args.scenario)
+        .with_context(|| format!("loading {}", args.scenario.display()))?;
+    let cfg = config(&args, &sc)?;
+    let occupied: BTreeMap<String, bool> = sc
+        .spaces
+        .iter()
+        .map(|s| (s.id.clone(), s.occupied))
+        .collect();
+    let mut source = crate::run::route_source(&sc)?;
+    let routes = source.routes(&sc, sc.start, &occupied);
+    let t0 = std::time::Instant::now();
+    let caches = space_caches(&sc);
+    let t_caches = t0.elapsed().as_secs_f64() * 1e3;
+    let world = sc.world();
+    let t1 = std::time::Instant::now();
+    let plan = Optimiser::new(&sc.vehicle, &sc.margins, &world, &caches)
+        .plan(sc.start, &routes, &cfg)
+        .with_context(|| format!("planning {}", args.scenario.display()))?;
+    let t_plan = t1.elapsed().as_secs_f64() * 1e3;
+
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))?;
+    let file = PlanFile {
+        space: plan.space.clone(),
+        route: plan.route.clone(),
+        length_m: plan.objectives.length_m,
+        gear_changes: plan.objectives.gear_changes,
+        steer_sum_rad: plan.objectives.steer_sum_rad,
+        fitness: plan.fitness,
+        segments: SegmentRecord::from_path(&plan.path, 1),
+        vehicle: VehicleRecord {
+            length: sc.vehicle.length,
+            width: sc.vehicle.width,
+            wheelbase: sc.vehicle.wheelbase,
+            front_overhang: sc.vehicle.front_overhang,
+            rear_overhang: sc.vehicle.rear_overhang,
+            phi_max_deg: sc.vehicle.phi_max_rad.to_degrees(),
+        },
+        world: WorldRecord {
+            obstacles: world
+                .obstacles
+                .iter()
+                .map(|o| o.polygon.vertices().iter().map(|v| [v.x, v.y]).collect())
+                .collect(),
+        },
+    };
+    let json = args.out.join("plan.json");
+    std::fs::write(&json, serde_json::to_string_pretty(&file)?)
+        .with_context(|| format!("writing {}", json.display()))?;
+    write_history(&args.out.join("history.csv"), &plan.history)?;
+    draw_plan(&args.out.join("plan.png"), &sc, &plan)?;
+    draw_convergence(
+        &args.out.join("convergence.png"),
+        &plan.history,
+        cfg.weights,
+    )?;
+
+    println!("scenario     {}", sc.name);
+    println!(
+        "GA           population {}, {} generations, seed {}, weights {:?}",
+        cfg.population, cfg.generations, cfg.seed, cfg.weights
+    );
+    println!("routes       {} offered", routes.len());
+    println!("space        {}", plan.space);
+    println!("route        {}", plan.route.join(" -> "));
+    println!("length D     {:.2} m", plan.objectives.length_m);
+    println!("gear changes {}", plan.objectives.gear_changes);
+    println!("sum |phi|    {:.3} rad", plan.objectives.steer_sum_rad);
+    println!("fitness      {:.4}", plan.fitness);
+    println!("time         caches {t_caches:.1} ms, GA {t_plan:.1} ms");
+    println!(
+        "wrote        {}/plan.json, history.csv, plan.png, convergence.png",
+        args.out.display()
+    );
+    Ok(())
+}
+
+fn write_history(file: &Path, history: &[GenerationRecord]) -> Result<()> {
+    let mut w =
+        csv::Writer::from_path(file).with_context(|| format!("writing {}", file.display()))?;
+    w.write_record([
+        "generation",
+        "best",
+        "mean",
+        "worst",
+        "best_length_m",
+        "best_gear_changes",
+        "best_steer_sum_rad",
+    ])?;
+    for h in history {
+        w.write_record([
+            h.generation.to_string(),
+            format!("{:.6}", h.best),
+            format!("{:.6}", h.mean),
+            format!("{:.6}", h.worst),
+            format!("{:.4}", h.best_length_m),
+            format!("{}", h.best_gear_changes),
+            format!("{:.4}", h.best_steer_sum_rad),
+        ])?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+const FORWARD: RGBColor = RGBColor(30, 80, 200);
+const REVERSE: RGBColor = RGBColor(220, 110, 20);
+
+fn draw_plan(file: &Path, sc: &Scenario, plan: &Plan) -> Result<()> {
+    init_font();
+    let b = bounds(sc);
+    let root = BitMapBackend::new(file, size_for(b, 30.0)).into_drawing_area();
+    root.fill(&WHITE).map_err(pe)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            format!(
+                "Plan to {}: D = {:.1} m, N_g = {}, sum|phi| = {:.2} rad (forward blue, reverse orange)",
+                plan.space,
+                plan.objectives.length_m,
+                plan.objectives.gear_changes,
+                plan.objectives.steer_sum_rad
+            ),
+            ("sans-serif", 16),
+        )
+        .margin(10)
+        .x_label_area_size(30)
+        .y_label_area_size(40)
+        .build_cartesian_2d(b.0..b.1, b.2..b.3)
+        .map_err(pe)?;
+    chart
+        .configure_mesh()
+        .x_desc("x [m]")
+        .y_desc("y [m]")
+        .draw()
+        .map_err(pe)?;
+    draw_lot(&mut chart, sc, &sc.world())?;
+    let segs = &plan.path.segments;
+    for s in segs {
+        let colour = match s.gear {
+            Gear::Forward => FORWARD,
+            Gear::Reverse => REVERSE,
+        };
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                s.points
+                    .iter()
+                    .map(|p| (p.pose.x, p.pose.y))
+                    .collect::<Vec<_>>(),
+                colour.stroke_width(3),
+            )))
+            .map_err(pe)?;
+    }
+    // Car outlines at the start, at every gear change and at the end.
+    let mut outlines = Vec::new();
+    if let Some(p) = plan.path.start() {
+        outlines.push((p, RGBColor(20, 140, 40)));
+    }
+    for w in segs.windows(2) {
+        if let [a, b] = w {
+            if a.gear != b.gear {
+                if let Some(p) = a.end() {
+                    outlines.push((p, RGBColor(120, 30, 160)));
+                }
+            }
+        }
+    }
+    if let Some(p) = plan.path.end() {
+        outlines.push((p, RGBColor(200, 30, 30)));
+    }
+    for (p, c) in outlines {
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                car_outline(&sc.vehicle, p),
+                c.stroke_width(2),
+            )))
+            .map_err(pe)?;
+    }
+    root.present().map_err(pe)?;
+    Ok(())
+}
+
+type Getter = fn(&GenerationRecord) -> f64;
+/// One line of a convergence panel: label, value, colour.
+type Series = (&'static str, Getter, RGBColor);
+
+/// Fig. 26: fitness (best, mean, worst), D, N_g and sum |phi| of the best per generation.
+fn draw_convergence(file: &Path, history: &[GenerationRecord], weights: [f64; 3]) -> Result<()> {
+    init_font();
+    let root = BitMapBackend::new(file, (1100, 800)).into_drawing_area();
+    root.fill(&WHITE).map_err(pe)?;
+    let (top, rest) = root.split_vertically(30);
+    top.titled(
+        &format!(
+            "GA convergence (weights W1 = {}, W2 = {}, W3 = {})",
+            weights[0], weights[1], weights[2]
+        ),
+        ("sans-serif", 20),
+    )
+    .map_err(pe)?;
+    let areas = rest.split_evenly((2, 2));
+    let g_max = history.last().map_or(1, |h| h.generation.max(1)) as f64;
+    let panels: [(&str, Vec<Series>); 4] = [
+        (
+            "fitness",
+            vec![
+                ("best", |h| h.best, RGBColor(30, 80, 200)),
+                ("mean", |h| h.mean, RGBColor(40, 150, 60)),
+                ("worst", |h| h.worst, RGBColor(200, 50, 40)),
+            ],
+        ),
+        ("D of the best [m]", vec![("D", |h| h.best_length_m, BLACK)]),
+        (
+            "N_g of the best",
+            vec![("N_g", |h| h.best_gear_changes, BLACK)],
+        ),
+        (
+            "sum |phi| of the best [rad]",
+            vec![("sum |phi|", |h| h.best_steer_sum_rad, BLACK)],
+        ),
+    ];
+    for (area, (name, series)) in areas.iter().zip(panels) {
+        let vals = series
+            .iter()
+            .flat_map(|(_, get, _)| history.iter().map(get))
+            .filter(|v| v.is_finite());
+        let (lo, hi) = vals.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+        let (lo, hi) = if lo.is_finite() { (lo, hi) } else { (0.0, 1.0) };
+        let pad = ((hi - lo) * 0.08).max(0.05 * hi.abs().max(1e-3));
+        let mut chart = ChartBuilder::on(area)
+            .caption(name, ("sans-serif", 16))
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(50)
+            .build_cartesian_2d(0.0..g_max, (lo - pad)..(hi + pad))
+            .map_err(pe)?;
+        chart
+            .configure_mesh()
+            .x_desc("generation")
+            .draw()
+            .map_err(pe)?;
+        let multi = series.len() > 1;
+        for (label, get, colour) in series {
+            let drawn = chart
+                .draw_series(LineSeries::new(
+                    history
+                        .iter()
+                        .filter(|h| get(h).is_finite())
+                        .map(|h| (h.generation as f64, get(h))),
+                    colour.stroke_width(2),
+                ))
+                .map_err(pe)?;
+            if multi {
+                drawn.label(label).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                });
+            }
+        }
+        if multi {
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .position(SeriesLabelPosition::LowerRight)
+                .draw()
+                .map_err(pe)?;
+        }
+    }
+    root.present().map_err(pe)?;
+    Ok(())
+}

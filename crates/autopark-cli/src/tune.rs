@@ -1,0 +1,275 @@
+//! `autopark tune`: GA tuning of the controller's membership functions on a
+//! closed-loop run (paper §4.2, Eqs. 16-18), with the paper's Figs. 19-21 before
+//! and after.
+
+use crate::drive::{
+    controller, draw_responses, draw_trajectories, drive_run, parse_pose, pe, setup, show,
+};
+use anyhow::{bail, Context, Result};
+use autopark::tuning::{tune, TuningCase, TuningOptions};
+use autopark::vehicle::Pose;
+use fuzzy::{Engine, Term};
+use plotters::prelude::*;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+/// The paper's tuning case: (20, 30, -50 deg) -> (50, 70, 60 deg), forward.
+pub fn paper_case() -> (Pose, Pose) {
+    (
+        Pose::new(20.0, 30.0, (-50f64).to_radians()),
+        Pose::new(50.0, 70.0, 60f64.to_radians()),
+    )
+}
+
+/// Arguments of `autopark tune`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Scenario file (TOML): tune on the run from its start to its first free space's goal.
+    scenario: Option<PathBuf>,
+    /// Start pose as x,y,theta_deg (default: the paper's 20,30,-50).
+    #[arg(long, value_parser = parse_pose, allow_hyphen_values = true)]
+    start: Option<Pose>,
+    /// Goal pose as x,y,theta_deg (default: the paper's 50,70,60).
+    #[arg(long, value_parser = parse_pose, allow_hyphen_values = true)]
+    goal: Option<Pose>,
+    /// Tune on a reverse run.
+    #[arg(long)]
+    reverse: bool,
+    /// Controller to start from (FLL; default: the scenario's, else the unoptimised one).
+    #[arg(long)]
+    controller: Option<PathBuf>,
+    /// GA population (paper: 20).
+    #[arg(long, default_value_t = 20)]
+    population: usize,
+    /// GA generations (paper: 50).
+    #[arg(long, default_value_t = 50)]
+    generations: usize,
+    /// GA seed.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Output directory.
+    #[arg(long, default_value = "out/tune")]
+    out: PathBuf,
+}
+
+const BEFORE: RGBColor = RGBColor(200, 80, 30);
+const AFTER: RGBColor = RGBColor(30, 80, 200);
+
+/// `autopark tune`.
+pub fn run(args: Args) -> Result<()> {
+    if args.population < 2 {
+        bail!("--population {}: must be at least 2", args.population);
+    }
+    if args.generations < 1 {
+        bail!("--generations {}: must be at least 1", args.generations);
+    }
+    let paper = (args.start.is_none() && args.goal.is_none()).then(paper_case);
+    let setup = setup(
+        args.scenario.as_deref(),
+        args.start,
+        args.goal,
+        args.reverse,
+        paper,
+    )?;
+    let base = controller(args.controller.as_deref(), setup.scenario.as_ref())?;
+    let mut opts = TuningOptions::default();
+    opts.ga.population = args.population;
+    opts.ga.generations = args.generations;
+    opts.ga.seed = args.seed;
+    opts.drive.dt_secs = setup.dt_secs;
+    let case = TuningCase {
+        start: setup.start,
+        goal: setup.goal,
+        gear: setup.gear,
+    };
+
+    let bar = std::io::stdout().is_terminal().then(|| {
+        let b = indicatif::ProgressBar::new_spinner();
+        b.set_message(format!(
+            "tuning: population {}, {} generations",
+            args.population, args.generations
+        ));
+        b.enable_steady_tick(std::time::Duration::from_millis(120));
+        b
+    });
+    let t0 = std::time::Instant::now();
+    let outcome = tune(&base, &setup.vehicle, &[case], &opts);
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let outcome = outcome.context("tuning")?;
+    let secs = t0.elapsed().as_secs_f64();
+
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))?;
+    let fll = args.out.join("controller.fll");
+    std::fs::write(&fll, outcome.controller.to_fll())
+        .with_context(|| format!("writing {}", fll.display()))?;
+    let csv_path = args.out.join("tuning.csv");
+    let mut w = csv::Writer::from_path(&csv_path)
+        .with_context(|| format!("writing {}", csv_path.display()))?;
+    w.write_record(["generation", "best", "mean", "worst", "best_e"])?;
+    for h in &outcome.history {
+        w.write_record([
+            h.generation.to_string(),
+            format!("{:.9e}", h.best),
+            format!("{:.9e}", h.mean),
+            format!("{:.9e}", h.worst),
+            format!("{:.6}", h.best_raw.e),
+        ])?;
+    }
+    w.flush()?;
+
+    let before = drive_run(&mut base.clone(), &setup)?;
+    let after = drive_run(&mut outcome.controller.clone(), &setup)?;
+    let t_before = format!("Before tuning: E = {:.2}", before.objective_e);
+    let t_after = format!("After tuning: E = {:.2}", after.objective_e);
+    draw_trajectories(
+        &args.out.join("trajectories.png"),
+        &setup,
+        &[
+            (t_before.as_str(), &before.steps, BEFORE),
+            (t_after.as_str(), &after.steps, AFTER),
+        ],
+    )?;
+    draw_membership(
+        &args.out.join("membership.png"),
+        base.combined_engine(),
+        outcome.controller.combined_engine(),
+    )?;
+    draw_responses(
+        &args.out.join("responses.png"),
+        "Responses d_e, u1, u2 before and after tuning",
+        &[
+            ("before", &before.steps, BEFORE),
+            ("after", &after.steps, AFTER),
+        ],
+    )?;
+
+    println!(
+        "case          {} -> {}",
+        show(setup.start),
+        show(setup.goal)
+    );
+    println!(
+        "GA            population {}, {} generations, seed {} ({:.2} s)",
+        args.population, args.generations, args.seed, secs
+    );
+    for (name, r) in [("before", &before), ("after ", &after)] {
+        println!(
+            "{name}        E = {:.3}, reached {}, final error {:.3} m, {:.2} deg, {:.2} s",
+            r.objective_e,
+            if r.reached { "yes" } else { "NO" },
+            r.final_distance_m,
+            r.final_heading_error_rad.to_degrees(),
+            r.steps.last().map_or(0.0, |s| s.t)
+        );
+    }
+    if outcome.genome.is_some() && outcome.after.e >= outcome.before.e {
+        println!(
+            "note          the GA found nothing better; controller.fll is the base controller"
+        );
+    }
+    println!(
+        "wrote         {}/controller.fll, tuning.csv, trajectories.png, membership.png, responses.png",
+        args.out.display()
+    );
+    Ok(())
+}
+
+/// A variable's range and terms, found among inputs or outputs.
+fn variable<'a>(e: &'a Engine, name: &str) -> Option<(f64, f64, &'a [Term])> {
+    e.inputs()
+        .iter()
+        .find(|v| v.name == name)
+        .map(|v| (v.min, v.max, v.terms.as_slice()))
+        .or_else(|| {
+            e.outputs()
+                .iter()
+                .find(|v| v.name == name)
+                .map(|v| (v.min, v.max, v.terms.as_slice()))
+        })
+}
+
+/// Fig. 20: the terms of every variable, before (dashed) and after (solid).
+fn draw_membership(file: &Path, before: &Engine, after: &Engine) -> Result<()> {
+    crate::plot::init_font();
+    let names: Vec<String> = after
+        .inputs()
+        .iter()
+        .map(|v| v.name.clone())
+        .chain(after.outputs().iter().map(|v| v.name.clone()))
+        .collect();
+    let cols = 2usize;
+    let rows = names.len().div_ceil(cols).max(1);
+    let root = BitMapBackend::new(file, (1200, 300 * rows as u32 + 30)).into_drawing_area();
+    root.fill(&WHITE).map_err(pe)?;
+    let (top, rest) = root.split_vertically(30);
+    top.titled(
+        "Membership functions: before tuning dashed, after tuning solid",
+        ("sans-serif", 20),
+    )
+    .map_err(pe)?;
+    let areas = rest.split_evenly((rows, cols));
+    for (area, name) in areas.iter().zip(&names) {
+        let Some((min, max, terms)) = variable(after, name) else {
+            continue;
+        };
+        let old = variable(before, name).map(|v| v.2).unwrap_or(&[]);
+        let unit = if name == "d_e" { "m" } else { "deg" };
+        let mut chart = ChartBuilder::on(area)
+            .caption(format!("{name} [{unit}]"), ("sans-serif", 16))
+            .margin(8)
+            .x_label_area_size(25)
+            .y_label_area_size(35)
+            .build_cartesian_2d(min..max, 0.0..1.2)
+            .map_err(pe)?;
+        chart.configure_mesh().y_labels(3).draw().map_err(pe)?;
+        let xs: Vec<f64> = (0..=600)
+            .map(|i| min + (max - min) * f64::from(i) / 600.0)
+            .collect();
+        for (k, t) in terms.iter().enumerate() {
+            let c = Palette99::pick(k).to_rgba();
+            let colour = RGBColor(c.0, c.1, c.2);
+            if let Some(o) = old.iter().find(|o| o.name == t.name) {
+                chart
+                    .draw_series(DashedLineSeries::new(
+                        xs.iter().map(|&x| (x, o.membership.eval(x))),
+                        6,
+                        4,
+                        colour.mix(0.6).stroke_width(1),
+                    ))
+                    .map_err(pe)?;
+            }
+            chart
+                .draw_series(LineSeries::new(
+                    xs.iter().map(|&x| (x, t.membership.eval(x))),
+                    colour.stroke_width(2),
+                ))
+                .map_err(pe)?;
+            // The term's name over its peak (the first point of full membership).
+            let peak = xs
+                .iter()
+                .copied()
+                .fold((min, f64::NEG_INFINITY), |(bx, bm), x| {
+                    let m = t.membership.eval(x);
+                    if m > bm + 1e-12 {
+                        (x, m)
+                    } else {
+                        (bx, bm)
+                    }
+                })
+                .0;
+            let x_text = peak.clamp(min, max - 0.06 * (max - min));
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    t.name.clone(),
+                    (x_text, 1.17),
+                    ("sans-serif", 13).into_font().color(&colour),
+                )))
+                .map_err(pe)?;
+        }
+    }
+    root.present().map_err(pe)?;
+    Ok(())
+}
