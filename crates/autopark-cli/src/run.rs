@@ -3,8 +3,9 @@
 use crate::report;
 use anyhow::{Context, Result};
 use autopark::controller::TwoStageController;
+use autopark::kernel_routes::KernelRoutes;
 use autopark::scenario::Scenario;
-use autopark::sim::{simulate, DirectRoutes, RouteSource, RunRecord, SimOptions};
+use autopark::sim::{simulate, RouteSource, RunRecord, SimOptions};
 use std::path::{Path, PathBuf};
 
 /// The demo scenario (the paper's movie 3), built in so `demo` runs from anywhere.
@@ -54,8 +55,9 @@ pub fn load_controller(explicit: Option<&Path>, sc: &Scenario) -> Result<TwoStag
 
 /// The route source the CLI uses: the lot's Petri net kernel.
 pub fn route_source(sc: &Scenario) -> Result<Box<dyn RouteSource>> {
-    let _ = sc;
-    Ok(Box::new(DirectRoutes))
+    let k = KernelRoutes::new(sc)
+        .with_context(|| format!("building the Petri net kernel of {}", sc.name))?;
+    Ok(Box::new(k))
 }
 
 /// Runs a scenario and writes `run.json`, `trajectory.csv` and `report.html`.

@@ -17,6 +17,73 @@ use crate::controller::{
 use crate::path::{Path, Segment};
 use crate::vehicle::{Pose, Vehicle};
 use glam::DVec2;
+use rand::rngs::ChaCha8Rng;
+use rand::SeedableRng;
+use serde::{Deserialize, Serialize};
+
+/// Sensor and actuator faults for robustness runs. All zero by default.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Noise {
+    /// Standard deviation of the measured position, per axis, metres.
+    pub pose_m: f64,
+    /// Standard deviation of the measured heading, radians.
+    pub heading_rad: f64,
+    /// Standard deviation added to the commanded steering, radians.
+    pub steer_rad: f64,
+    /// Largest steering rate, rad/s (`None`: the wheels turn at once).
+    pub steer_rate_limit_rad_s: Option<f64>,
+}
+
+/// Faults while driving: the noise settings and their seeded generator. The controller
+/// sees the measured pose; the car moves by the applied steering; contact and errors are
+/// judged on the true pose.
+#[derive(Debug)]
+pub struct Faults {
+    /// What to add.
+    pub noise: Noise,
+    rng: ChaCha8Rng,
+    last_phi: f64,
+}
+
+impl Faults {
+    /// No faults.
+    pub fn none() -> Faults {
+        Faults::new(Noise::default(), 0)
+    }
+    /// Faults drawn from `seed`.
+    pub fn new(noise: Noise, seed: u64) -> Faults {
+        Faults {
+            noise,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            last_phi: 0.0,
+        }
+    }
+    fn gauss(&mut self, sigma: f64) -> f64 {
+        if sigma > 0.0 {
+            sigma * genetic::standard_normal(&mut self.rng)
+        } else {
+            0.0
+        }
+    }
+    fn measure(&mut self, p: Pose) -> Pose {
+        let (a, b, c) = (
+            self.gauss(self.noise.pose_m),
+            self.gauss(self.noise.pose_m),
+            self.gauss(self.noise.heading_rad),
+        );
+        Pose::new(p.x + a, p.y + b, wrap_pi(p.theta + c))
+    }
+    fn actuate(&mut self, phi_cmd: f64, dt: f64, phi_max: f64) -> f64 {
+        let mut phi = phi_cmd + self.gauss(self.noise.steer_rad);
+        if let Some(rate) = self.noise.steer_rate_limit_rad_s {
+            let d = rate.abs() * dt;
+            phi = phi.clamp(self.last_phi - d, self.last_phi + d);
+        }
+        phi = phi.clamp(-phi_max, phi_max);
+        self.last_phi = phi;
+        phi
+    }
+}
 
 /// Tracks `path` from `start` segment by segment, stopping at every gear change.
 pub fn track_path_ff(
@@ -25,6 +92,18 @@ pub fn track_path_ff(
     start: Pose,
     path: &Path,
     opts: &TrackOptions,
+) -> Result<TrackRun, ControllerError> {
+    track_path_ff_with(ctrl, vehicle, start, path, opts, &mut Faults::none())
+}
+
+/// [`track_path_ff`] under sensor noise, steering noise and a steering-rate limit.
+pub fn track_path_ff_with(
+    ctrl: &mut TwoStageController,
+    vehicle: &Vehicle,
+    start: Pose,
+    path: &Path,
+    opts: &TrackOptions,
+    faults: &mut Faults,
 ) -> Result<TrackRun, ControllerError> {
     let cruise = opts.drive.speed_mps.unwrap_or(vehicle.speed_mps);
     if !(cruise.is_finite()
@@ -52,7 +131,7 @@ pub fn track_path_ff(
             opts.drive.tolerance
         };
         runs.push(track_segment(
-            ctrl, vehicle, &mut pose, &mut t, seg, tol, cruise, opts,
+            ctrl, vehicle, &mut pose, &mut t, seg, tol, cruise, opts, faults,
         )?);
     }
     let end = path.end().unwrap_or(start);
@@ -81,6 +160,7 @@ fn track_segment(
     tol: crate::controller::Tolerance,
     cruise: f64,
     opts: &TrackOptions,
+    faults: &mut Faults,
 ) -> Result<SegmentRun, ControllerError> {
     let len = seg.length_m();
     let end = seg.end().unwrap_or(*pose);
@@ -103,9 +183,10 @@ fn track_segment(
         .max_steps
         .max(((len / (cruise * 0.1 * opts.drive.dt_secs)) as usize).saturating_mul(2));
     for _ in 0..max_steps {
-        let (s_car, dev) = project(seg, pose.position(), &mut j);
-        max_dev = max_dev.max(dev);
-        let along = gear.sign() * pose.to_local(&end).x; // < 0 before the end line
+        let seen = faults.measure(*pose);
+        let (s_car, _) = project(seg, seen.position(), &mut j);
+        max_dev = max_dev.max(distance_to(seg, pose.position()));
+        let along = gear.sign() * seen.to_local(&end).x; // < 0 before the end line
         let remaining = (-along).max(0.0);
         let v_mag = opts.drive.speed_at(cruise, remaining);
         let ds = v_mag * opts.drive.dt_secs;
@@ -115,7 +196,7 @@ fn track_segment(
         let p_ref = reference_at(s_car);
         let g = reference_at(s_car + look);
         let goal = Pose::new(g.x, g.y, p_ref.theta);
-        let actual = ctrl.steer(*pose, goal, gear)?;
+        let actual = ctrl.steer(seen, goal, gear)?;
         let ideal = ctrl.steer(p_ref, goal, gear)?;
         // Feed-forward: the curvature that turns the car by the reference's heading change
         // over this step's rear-axle travel (v cos(phi) dt in Eq. 1), so that a change of
@@ -128,8 +209,11 @@ fn track_segment(
             let k_eff = wrap_pi(ahead.theta - p_ref.theta) / (gear.sign() * ds);
             phi_ff = vehicle.steer_for_curvature(k_eff);
         }
-        let phi = (phi_ff + actual.phi_rad - ideal.phi_rad)
-            .clamp(-vehicle.phi_max_rad, vehicle.phi_max_rad);
+        let phi = faults.actuate(
+            phi_ff + actual.phi_rad - ideal.phi_rad,
+            opts.drive.dt_secs,
+            vehicle.phi_max_rad,
+        );
         let v = gear.sign() * v_mag;
         steps.push(StepRecord {
             t: *t,
@@ -167,6 +251,20 @@ fn track_segment(
         final_heading_error_rad: h,
         max_deviation_m: max_dev,
         correction: false,
+    })
+}
+
+/// Distance from `p` to the segment's polyline.
+fn distance_to(seg: &Segment, p: DVec2) -> f64 {
+    seg.points.windows(2).fold(f64::INFINITY, |m, w| {
+        let (a, b) = (w[0].pose.position(), w[1].pose.position());
+        let ab = b - a;
+        let u = if ab.length_squared() > 0.0 {
+            ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        m.min((a + ab * u - p).length())
     })
 }
 

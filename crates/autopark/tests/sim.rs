@@ -1,8 +1,9 @@
 //! The whole loop on the shipped movie scenarios.
 
 use autopark::controller::TwoStageController;
+use autopark::kernel_routes::KernelRoutes;
 use autopark::scenario::Scenario;
-use autopark::sim::{simulate, DirectRoutes, Outcome, RunRecord, SimOptions};
+use autopark::sim::{simulate, Outcome, RunRecord, SimOptions};
 
 fn load(name: &str) -> Scenario {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -14,12 +15,8 @@ fn load(name: &str) -> Scenario {
 fn run(name: &str) -> RunRecord {
     let sc = load(name);
     let mut ctrl = TwoStageController::paper_unoptimised();
-    let r = simulate(
-        &sc,
-        &mut ctrl,
-        &mut DirectRoutes,
-        &SimOptions::from_scenario(&sc),
-    );
+    let mut kernel = KernelRoutes::new(&sc).unwrap();
+    let r = simulate(&sc, &mut ctrl, &mut kernel, &SimOptions::from_scenario(&sc));
     println!(
         "{name}: {:?} {} space {:?} replans {} gears {} len {:.1} coll {} err {:.3} m {:.2} deg wall {:.0} ms events {:?}",
         r.outcome, r.reason, r.space, r.replans, r.gear_changes, r.length_m, r.collisions, r.final_error_m, r.final_error_deg, r.wall_ms,
@@ -47,8 +44,8 @@ fn movie1_parks_in_the_planned_space_without_replanning() {
 fn movie2_never_targets_the_occupied_space() {
     let r = run("movie2-space-occupied-at-start.toml");
     assert_eq!(r.outcome, Outcome::Parked, "{}", r.reason);
-    assert!(r.plans.iter().all(|p| p.space != "S4"));
-    assert_ne!(r.space.as_deref(), Some("S4"));
+    assert!(r.plans.iter().all(|p| p.space != "S5"));
+    assert_ne!(r.space.as_deref(), Some("S5"));
     check_no_contact(&r);
 }
 
@@ -56,12 +53,12 @@ fn movie2_never_targets_the_occupied_space() {
 fn movie3_replans_once_and_parks_elsewhere() {
     let r = run("movie3-space-taken-while-driving.toml");
     assert_eq!(
-        r.plans[0].space, "S4",
-        "movie 3 assumes the first plan targets S4"
+        r.plans[0].space, "S5",
+        "movie 3 assumes the first plan targets S5"
     );
     assert_eq!(r.replans, 1);
     assert_eq!(r.outcome, Outcome::Parked, "{}", r.reason);
-    assert_ne!(r.space.as_deref(), Some("S4"));
+    assert_ne!(r.space.as_deref(), Some("S5"));
     assert!(r
         .events
         .iter()

@@ -93,7 +93,7 @@ pub struct LotRoute {
     pub places: Vec<String>,
     /// Gear of each transition.
     pub gears: Vec<Gear>,
-    /// Gear changes: the number of maximal runs of one gear, minus one.
+    /// N_g as SPEC §3 counts it: the number of maximal runs of one gear.
     pub gear_changes: usize,
     /// The maximal runs of one gear.
     pub gear_runs: Vec<GearRun>,
@@ -116,7 +116,7 @@ impl LotRoute {
             space,
             transitions,
             places,
-            gear_changes: gear_runs.len().saturating_sub(1),
+            gear_changes: gear_runs.len(),
             gear_runs,
             gears,
             waypoints,

@@ -228,12 +228,19 @@ impl Route {
         self.moves.iter().map(|m| m.kind).collect()
     }
 
-    /// Number of gear changes between consecutive moves (a term of Eq. 11).
+    /// N_g as SPEC §3 counts it (a term of Eq. 11): the number of maximal runs of one
+    /// gear over the moves (T3 then T5 is reverse, forward: two).
     pub fn gear_changes(&self) -> usize {
-        self.moves
+        let changes = self
+            .moves
             .windows(2)
             .filter(|w| matches!(w, [a, b] if a.gear != b.gear))
-            .count()
+            .count();
+        if self.moves.is_empty() {
+            0
+        } else {
+            changes + 1
+        }
     }
 
     /// The paper's notation, e.g. `P8 -T3-> P4 -T5-> P5` (` -park-> PG` when parking).
@@ -551,8 +558,9 @@ mod tests {
             kinds,
             [vec![T3, T5], vec![T4, T6], vec![T5, T3], vec![T6, T4]]
         );
-        // Each of the four reverses direction once: T3 (reverse) then T5 (forward), etc.
-        assert!(routes.iter().all(|r| r.gear_changes() == 1));
+        // Each of the four reverses direction once: T3 (reverse) then T5 (forward), etc.,
+        // two runs of one gear.
+        assert!(routes.iter().all(|r| r.gear_changes() == 2));
         // No single manoeuvre reaches P5 from P8 (it would be a pure row change).
         assert!(local
             .routes(&m0, Goal::Region(Region::READY), 1)
