@@ -8,7 +8,7 @@
 //! from its pose. Every recorded step is checked for contact on the true footprint.
 
 use crate::controller::{StepRecord, TrackOptions, TwoStageController};
-use crate::drive::track_path_ff;
+use crate::drive::{track_path_ff_with, Faults, Noise};
 use crate::geometry::{check_path, Margins, OrientedRect, World};
 use crate::optimiser::{
     space_caches, GenerationRecord, Optimiser, OptimiserConfig, Plan, RouteSpec,
@@ -239,6 +239,10 @@ pub struct SimOptions {
     pub max_time_s: f64,
     /// Most re-plans before giving up.
     pub max_replans: usize,
+    /// Sensor and actuator faults while driving (none by default).
+    pub noise: Noise,
+    /// Seed of the faults' generator.
+    pub noise_seed: u64,
 }
 
 impl SimOptions {
@@ -253,6 +257,8 @@ impl SimOptions {
             track,
             max_time_s: sc.controller.max_time_s,
             max_replans: 5,
+            noise: Noise::default(),
+            noise_seed: sc.seed,
         }
     }
 }
@@ -297,6 +303,8 @@ pub fn simulate(
         t,
         tokens: source.marking(&sc, pose, &occupied),
     });
+
+    let mut faults = Faults::new(opts.noise, opts.noise_seed);
 
     'plans: loop {
         if plans.len() > opts.max_replans {
@@ -350,7 +358,14 @@ pub fn simulate(
             history: plan.history.clone(),
             plan_ms,
         });
-        let run = match track_path_ff(controller, &vehicle, pose, &plan.path, &opts.track) {
+        let run = match track_path_ff_with(
+            controller,
+            &vehicle,
+            pose,
+            &plan.path,
+            &opts.track,
+            &mut faults,
+        ) {
             Ok(r) => r,
             Err(e) => {
                 reason = format!("controller: {e}");
