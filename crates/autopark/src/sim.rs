@@ -270,9 +270,22 @@ pub fn simulate(
     source: &mut dyn RouteSource,
     opts: &SimOptions,
 ) -> RunRecord {
+    simulate_with_caches(scenario, controller, source, opts, space_caches(scenario))
+}
+
+/// [`simulate`] with the per-space manoeuvre caches given (see
+/// [`crate::optimiser::SpaceCache`]), so that many runs on one lot can share them. Caches
+/// computed with fewer obstacles than the run meets are still safe: every decoded path is
+/// checked against the world as it stands.
+pub fn simulate_with_caches(
+    scenario: &Scenario,
+    controller: &mut TwoStageController,
+    source: &mut dyn RouteSource,
+    opts: &SimOptions,
+    caches: Vec<crate::optimiser::SpaceCache>,
+) -> RunRecord {
     let wall = std::time::Instant::now();
     let vehicle = scenario.vehicle;
-    let caches = space_caches(scenario);
     let mut sc = scenario.clone();
     let mut extra_obstacles = Vec::new();
     let mut occupied: BTreeMap<String, bool> = sc
