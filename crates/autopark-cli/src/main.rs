@@ -4,6 +4,7 @@ mod check;
 mod drive;
 mod fuzzy_cmd;
 mod net;
+mod paper;
 mod paths;
 mod plan;
 mod plot;
@@ -38,6 +39,8 @@ enum Command {
     Run(run::RunArgs),
     /// Run the paper's movie 3 (a space taken while driving) and write its report to out/demo.
     Demo(run::DemoArgs),
+    /// Run every experiment of the paper and write its figures with an index page.
+    Paper(paper::Args),
     /// Evaluate or export a fuzzy engine file (FLL or FCL).
     Fuzzy(fuzzy_cmd::Args),
     /// Drive one goal-seeking run of the fuzzy controller (Figs. 19, 21).
@@ -59,6 +62,7 @@ fn main() {
         Command::Net(a) => net::run(a),
         Command::Run(a) => run::run(a),
         Command::Demo(a) => run::demo(a),
+        Command::Paper(a) => paper::run(a),
         Command::Fuzzy(a) => fuzzy_cmd::run(a),
         Command::Drive(a) => drive::run(a),
         Command::Tune(a) => tune::run(a),
