@@ -18,6 +18,13 @@
 //! 2-D search cannot reach cannot hold the rear axle on any feasible path, so such
 //! cells are pruned.
 //!
+//! A goal squeezed between obstacles (a parallel space little longer than the car) is
+//! hard to reach with primitives longer than the room to move. So before the search,
+//! [`plan`] drives out of the goal the way a driver would (full-lock moves alternating
+//! gears, each as long as the margins allow) until the car is clear; the analytic
+//! expansion then also tries the ends of these escapes, and a plan through one ends
+//! with the escape driven backwards.
+//!
 //! The search is deterministic: the open list is ordered by `(f, insertion counter)`.
 
 use crate::angle::wrap_pi;
@@ -65,6 +72,14 @@ pub struct HybridOptions {
     /// Within this Reeds-Shepp distance of the goal, try the analytic expansion at every
     /// expansion, metres.
     pub analytic_near_m: f64,
+    /// Most moves of an escape from a tight goal (see the module docs); 0 disables
+    /// escapes.
+    pub escape_moves: usize,
+    /// Longest move of an escape, metres.
+    pub escape_move_max_m: f64,
+    /// Clearance over the margins at which an escape is out; goals with at least this
+    /// much get no escapes, metres.
+    pub escape_clearance_m: f64,
     /// Sample spacing of the returned path and of sampled checks, metres.
     pub sample_spacing_m: f64,
     /// Budget: most node expansions.
@@ -90,6 +105,9 @@ impl Default for HybridOptions {
             steer_change_cost: 0.2,
             analytic_every: 5,
             analytic_near_m: 8.0,
+            escape_moves: 16,
+            escape_move_max_m: 1.5,
+            escape_clearance_m: 0.5,
             sample_spacing_m: 0.1,
             max_expansions: 200_000,
             max_time_s: 20.0,
@@ -281,6 +299,18 @@ impl Grid {
     }
 }
 
+fn nonneg_early(field: &'static str, v: f64) -> Result<(), PlanError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(PlanError::InvalidOption {
+            field,
+            value: v.to_string(),
+            rule: "must be finite and >= 0",
+        })
+    }
+}
+
 fn check_options(o: &HybridOptions) -> Result<(), PlanError> {
     let pos = |field: &'static str, v: f64| {
         if v.is_finite() && v > 0.0 {
@@ -297,6 +327,8 @@ fn check_options(o: &HybridOptions) -> Result<(), PlanError> {
     pos("step_m", o.step_m)?;
     pos("sample_spacing_m", o.sample_spacing_m)?;
     pos("max_time_s", o.max_time_s)?;
+    pos("escape_move_max_m", o.escape_move_max_m)?;
+    nonneg_early("escape_clearance_m", o.escape_clearance_m)?;
     let nonneg = |field: &'static str, v: f64| {
         if v.is_finite() && v >= 0.0 {
             Ok(())
@@ -611,6 +643,7 @@ pub fn plan(
         node: 0,
     });
     best.insert(key_of(start), 0.0);
+    let escapes = escapes(world, vehicle, margins, goal, kappa, opts);
     let mut since_try = usize::MAX;
     let gears = [Gear::Forward, Gear::Reverse];
 
@@ -643,10 +676,21 @@ pub fn plan(
         if h_rs <= opts.analytic_near_m || since_try >= opts.analytic_every {
             since_try = 0;
             stats.analytic_attempts += 1;
-            let (rs, tail) = rs_path::shortest(node.pose, goal, radius, opts.sample_spacing_m)?;
-            if check_path(vehicle, world, margins, &tail).is_ok() {
+            // The goal itself first, then the ends of the escapes from a tight goal.
+            let targets =
+                std::iter::once((goal, None)).chain(escapes.iter().map(|e| (e.end, Some(e))));
+            for (target, escape) in targets {
+                let (_, mut tail) =
+                    rs_path::shortest(node.pose, target, radius, opts.sample_spacing_m)?;
+                if check_path(vehicle, world, margins, &tail).is_err() {
+                    continue;
+                }
+                if let Some(e) = escape {
+                    tail.segments.extend(e.back.iter().cloned());
+                }
+                stats.cost =
+                    node.g + segments_cost(&tail.segments, node.gear, node.steer, kappa, opts);
                 let path = assemble(&nodes, item.node, tail, kappa, opts);
-                stats.cost = node.g + rs_cost(&rs, node.gear, node.steer, opts);
                 stats.min_clearance_m =
                     check_path(vehicle, world, margins, &path).unwrap_or_else(|c| c.slack_m);
                 stats.elapsed_ms = t0.elapsed().as_secs_f64() * 1e3;
@@ -720,40 +764,108 @@ pub fn plan(
     })
 }
 
-/// Search cost of the analytic tail, with the same terms as the primitives.
-fn rs_cost(
-    rs: &reeds_shepp::RsPath,
+/// Search cost of driving `segs` after a primitive of `gear` and steering `steer`, with
+/// the primitives' terms (steering read from each sample's curvature).
+fn segments_cost(
+    segs: &[Segment],
     mut gear: Option<Gear>,
     mut steer: f64,
+    kappa: f64,
     o: &HybridOptions,
 ) -> f64 {
     let mut c = 0.0;
-    for seg in &rs.segments {
-        let g = if seg.is_forward() {
-            Gear::Forward
-        } else {
-            Gear::Reverse
-        };
-        let frac: f64 = match seg.kind {
-            reeds_shepp::Steer::Left => 1.0,
-            reeds_shepp::Steer::Right => -1.0,
-            reeds_shepp::Steer::Straight => 0.0,
-        };
-        let len = seg.length.abs();
-        c +=
-            len * if g == Gear::Reverse {
-                o.reverse_cost
-            } else {
-                1.0
-            } + o.steer_cost * frac.abs() * len
-                + o.steer_change_cost * (frac - steer).abs();
-        if gear.is_some_and(|x| x != g) {
+    for seg in segs {
+        if gear.is_some_and(|g| g != seg.gear) {
             c += o.gear_change_cost_m;
         }
-        gear = Some(g);
-        steer = frac;
+        gear = Some(seg.gear);
+        let mult = if seg.gear == Gear::Reverse {
+            o.reverse_cost
+        } else {
+            1.0
+        };
+        for w in seg.points.windows(2) {
+            if let [a, b] = w {
+                let ds = (b.s - a.s).abs();
+                let frac = a.kappa / kappa;
+                c += ds * (mult + o.steer_cost * frac.abs())
+                    + o.steer_change_cost * (frac - steer).abs();
+                steer = frac;
+            }
+        }
     }
     c
+}
+
+/// A way out of a tight goal: full-lock moves alternating gears, each as long as the
+/// margins allow, until the footprint has `escape_clearance_m` of clearance.
+struct Escape {
+    /// Where the escape ends (clear of the tight spot).
+    end: Pose,
+    /// The escape driven backwards: from `end` to the goal, in driving order.
+    back: Vec<Segment>,
+}
+
+/// Escapes from the goal, turning either way and starting in either gear. Forward with
+/// left lock and reverse with right lock both turn the car left, so the heading keeps
+/// growing (or, mirrored, shrinking) while the car wiggles out of a space that is too
+/// short to leave in one move, the way a driver leaves a tight parallel space.
+fn escapes(
+    world: &World,
+    vehicle: &Vehicle,
+    margins: &Margins,
+    goal: Pose,
+    kappa: f64,
+    o: &HybridOptions,
+) -> Vec<Escape> {
+    let clear = |p: Pose| {
+        world
+            .slack(&OrientedRect::footprint(vehicle, p), margins)
+            .slack_m
+    };
+    let mut out = Vec::new();
+    if o.escape_moves == 0 || clear(goal) >= o.escape_clearance_m {
+        return out;
+    }
+    for (fwd_turn, rev_turn) in [(1.0, -1.0), (-1.0, 1.0), (1.0, 1.0), (-1.0, -1.0)] {
+        for first in [Gear::Forward, Gear::Reverse] {
+            let mut pose = goal;
+            let mut gear = first;
+            let mut moves: Vec<Segment> = Vec::new();
+            for _ in 0..o.escape_moves {
+                let k = kappa
+                    * if gear == Gear::Forward {
+                        fwd_turn
+                    } else {
+                        rev_turn
+                    };
+                let probe = Segment::arc(pose, k, o.escape_move_max_m, gear, o.sample_spacing_m);
+                let d = match check_segment(vehicle, world, margins, &probe, 0) {
+                    Ok(_) => o.escape_move_max_m,
+                    Err(c) => (c.s_m - 0.01).max(0.0),
+                };
+                if d < 0.02 {
+                    break;
+                }
+                let seg = Segment::arc(pose, k, d, gear, o.sample_spacing_m);
+                let Some(end) = seg.end() else { break };
+                if check_segment(vehicle, world, margins, &seg, 0).is_err() {
+                    break;
+                }
+                moves.push(seg);
+                pose = Pose::new(end.x, end.y, wrap_pi(end.theta));
+                if clear(pose) >= o.escape_clearance_m {
+                    out.push(Escape {
+                        end: pose,
+                        back: moves.iter().rev().map(Segment::reversed).collect(),
+                    });
+                    break;
+                }
+                gear = gear.flip();
+            }
+        }
+    }
+    out
 }
 
 /// The primitives from the start to `last`, then the analytic tail, merged into one
