@@ -58,7 +58,10 @@ impl ArcsPlanner {
         let k = vehicle.kappa_max();
         let mut moves = Vec::new();
         let mut exits = vec![(goal, 0usize)];
-        // First leaving move: back up straight to the rear neighbour.
+        // First leaving move: back up straight to the rear neighbour, but not past the
+        // space's rear edge (with nothing behind, the car would otherwise back out of
+        // the space and park from outside it).
+        let room_behind = (0.5 * (space.length_m - vehicle.length)).max(0.0);
         let back = free_run(
             vehicle,
             world,
@@ -66,7 +69,7 @@ impl ArcsPlanner {
             goal,
             0.0,
             Gear::Reverse,
-            space.length_m,
+            room_behind,
         );
         let mut pose = goal;
         if let Some(seg) = back {
