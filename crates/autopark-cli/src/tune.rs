@@ -264,7 +264,7 @@ fn draw_membership(file: &Path, before: &Engine, after: &Engine) -> Result<()> {
             chart
                 .draw_series(std::iter::once(Text::new(
                     t.name.clone(),
-                    (x_text, 1.17),
+                    (x_text, if k % 2 == 0 { 1.17 } else { 1.09 }),
                     ("sans-serif", 13).into_font().color(&colour),
                 )))
                 .map_err(pe)?;

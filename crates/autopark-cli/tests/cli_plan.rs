@@ -1,0 +1,174 @@
+//! `autopark plan` on a shipped scenario with a small GA: plan.json keys and
+//! consistency, history.csv, figures, bad arguments.
+
+use serde_json::Value;
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn repo(rel: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(rel)
+}
+
+fn autopark(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_autopark"))
+        .args(args)
+        .output()
+        .expect("the autopark binary runs")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn fails_naming(o: &Output, needle: &str) {
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "expected failure, stderr: {err}");
+    assert!(err.contains(needle), "stderr should name `{needle}`: {err}");
+    assert!(!err.contains("panicked"), "panic: {err}");
+}
+
+fn is_png(p: &Path) -> bool {
+    std::fs::read(p).is_ok_and(|b| b.starts_with(b"\x89PNG\r\n\x1a\n"))
+}
+
+fn keys(v: &Value) -> BTreeSet<&str> {
+    v.as_object().unwrap().keys().map(String::as_str).collect()
+}
+
+/// The small scenario (one space, kerb only) keeps the debug-build test quick.
+const SCENARIO: &str = "scenarios/single-space-no-neighbours.toml";
+
+#[test]
+fn plan_writes_json_history_and_figures() {
+    let out = tmp("cli_plan");
+    let o = autopark(&[
+        "plan",
+        repo(SCENARIO).to_str().unwrap(),
+        "--population",
+        "8",
+        "--generations",
+        "4",
+        "--seed",
+        "3",
+        "--weights",
+        "1,2,0.5",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let plan: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("plan.json")).unwrap()).unwrap();
+    assert_eq!(
+        keys(&plan),
+        BTreeSet::from([
+            "space",
+            "route",
+            "length_m",
+            "gear_changes",
+            "steer_sum_rad",
+            "fitness",
+            "segments",
+            "vehicle",
+            "world"
+        ])
+    );
+    assert_eq!(plan["space"], "S1");
+    assert_eq!(
+        keys(&plan["vehicle"]),
+        BTreeSet::from([
+            "length",
+            "width",
+            "wheelbase",
+            "front_overhang",
+            "rear_overhang",
+            "phi_max_deg"
+        ])
+    );
+    assert_eq!(
+        plan["vehicle"]["phi_max_deg"].as_f64().unwrap().round(),
+        45.0
+    );
+    assert_eq!(keys(&plan["world"]), BTreeSet::from(["obstacles"]));
+    // The kerb, as its four corners.
+    let obstacles = plan["world"]["obstacles"].as_array().unwrap();
+    assert_eq!(obstacles.len(), 1);
+    assert_eq!(obstacles[0].as_array().unwrap().len(), 4);
+    // Segments: the polyline length of the poses is the path length (the samples
+    // lie on the path, so the chords fall short of it by a hair), and the gear
+    // runs are N_g.
+    let segs = plan["segments"].as_array().unwrap();
+    let mut chord = 0.0;
+    let mut runs = 0;
+    let mut last_gear = String::new();
+    for s in segs {
+        assert_eq!(keys(s), BTreeSet::from(["gear", "poses"]));
+        let g = s["gear"].as_str().unwrap().to_string();
+        if g != last_gear {
+            runs += 1;
+            last_gear = g;
+        }
+        let poses: Vec<[f64; 3]> = serde_json::from_value(s["poses"].clone()).unwrap();
+        chord += poses
+            .windows(2)
+            .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+            .sum::<f64>();
+    }
+    let length = plan["length_m"].as_f64().unwrap();
+    assert!(
+        chord <= length + 1e-6 && chord > 0.99 * length,
+        "{chord} vs {length}"
+    );
+    assert_eq!(plan["gear_changes"].as_u64().unwrap(), runs);
+
+    let csv = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("generation,best,mean,worst,best_length_m,best_gear_changes,best_steer_sum_rad")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 4);
+    for (g, r) in rows.iter().enumerate() {
+        assert_eq!(r[0], g as f64);
+        assert!(r[3] <= r[2] + 1e-9 && r[2] <= r[1] + 1e-9, "{r:?}");
+    }
+    assert!(is_png(&out.join("plan.png")));
+    assert!(is_png(&out.join("convergence.png")));
+}
+
+#[test]
+fn bad_arguments_name_the_argument() {
+    let out = tmp("cli_plan_bad");
+    let o = out.to_str().unwrap();
+    let sc = repo(SCENARIO);
+    let s = sc.to_str().unwrap();
+    for (w, needle) in [
+        ("1,2", "--weights 1,2"),
+        ("1,-1,0", "W2"),
+        ("0,0,0", "--weights 0,0,0"),
+        ("a,1,1", "W1"),
+        ("1,1,inf", "W3"),
+    ] {
+        fails_naming(&autopark(&["plan", s, "--weights", w, "--out", o]), needle);
+    }
+    fails_naming(
+        &autopark(&["plan", s, "--population", "1", "--out", o]),
+        "--population 1",
+    );
+    fails_naming(
+        &autopark(&["plan", s, "--generations", "0", "--out", o]),
+        "--generations 0",
+    );
+    fails_naming(&autopark(&["plan", s, "--seed=-3", "--out", o]), "--seed");
+    fails_naming(
+        &autopark(&["plan", "no/such.toml", "--out", o]),
+        "no/such.toml",
+    );
+}
