@@ -75,6 +75,9 @@ pub struct HybridOptions {
     /// Most moves of an escape from a tight goal (see the module docs); 0 disables
     /// escapes.
     pub escape_moves: usize,
+    /// Escapes are tried only after this many expansions, so that a direct way in,
+    /// which has fewer gear changes, is found first when there is one.
+    pub escape_after_expansions: usize,
     /// Longest move of an escape, metres.
     pub escape_move_max_m: f64,
     /// Clearance over the margins at which an escape is out; goals with at least this
@@ -106,6 +109,7 @@ impl Default for HybridOptions {
             analytic_every: 5,
             analytic_near_m: 8.0,
             escape_moves: 16,
+            escape_after_expansions: 500,
             escape_move_max_m: 1.5,
             escape_clearance_m: 0.5,
             sample_spacing_m: 0.1,
@@ -677,8 +681,13 @@ pub fn plan(
             since_try = 0;
             stats.analytic_attempts += 1;
             // The goal itself first, then the ends of the escapes from a tight goal.
-            let targets =
-                std::iter::once((goal, None)).chain(escapes.iter().map(|e| (e.end, Some(e))));
+            let use_escapes = stats.expansions > opts.escape_after_expansions;
+            let targets = std::iter::once((goal, None)).chain(
+                escapes
+                    .iter()
+                    .filter(|_| use_escapes)
+                    .map(|e| (e.end, Some(e))),
+            );
             for (target, escape) in targets {
                 let (_, mut tail) =
                     rs_path::shortest(node.pose, target, radius, opts.sample_spacing_m)?;

@@ -1,55 +1,90 @@
-//! The three shipped TPCAP cases, planned with hybrid A* and tracked by the controller.
+//! The three preliminary TPCAP cases (libai1943/TPCAP_benchmarks, commit aada83d, as
+//! shipped in /work/shared/benchmarks/tpcap), planned with hybrid A* and tracked by the
+//! two-stage controller. The files' text is embedded so the test runs anywhere; a test
+//! checks it against the shared copy when that exists.
 
-use autopark::controller::{TrackOptions, TwoStageController};
-use autopark::drive::track_path_ff;
+use autopark::controller::TwoStageController;
 use autopark::geometry::{check_path, swept::check_pose, Margins};
-use autopark::hybrid_astar::{plan, HybridOptions};
-use autopark::tpcap::{read, tpcap_vehicle};
+use autopark::tpcap::{parse, solve, tpcap_vehicle, SolveOptions};
 
-fn case(n: usize) -> std::path::PathBuf {
-    std::path::PathBuf::from(format!("/work/shared/benchmarks/tpcap/Case{n}.csv"))
+// Case1 parallel, Case2 perpendicular (reverse in), Case3 angled (reverse in).
+const CASE1: &str = "-16.0199004975124,-13.5074626865672,0.200398553825878,-11.3930348258706,-14.7512437810945,0.379494743668899,3,4,4,4,-27.4772772205217,-20.1206970670547,-13.54449831631,-14.5639289410347,-12.8250820695946,-16.3677593831667,-26.7578609738064,-21.9245275091866,-7.33140777695847,-12.0859808080382,6.60137112725331,-6.52921268201827,7.32078737396869,-8.33304312415022,-6.61199153024308,-13.8898112501702,-26.6684777172482,-22.2659643815702,6.27303390041167,-9.05522345303718,7.63848515917477,-11.2058091855891,-25.9516158063976,-23.6314156403333\r\n";
+const CASE2: &str = "-8.85572139303482,0.621890547263682,-0.98971402799757,-5.57213930348259,-12.7114427860696,0.761450646475241,3,4,4,4,5.13995848718782,-25.2957187653668,-5.2096245228832,-14.4381807609364,-1.81555814269828,-11.2029011119882,8.53402486737274,-22.0604391164186,-7.27954112489741,-12.2666731600503,-17.6291241349684,-1.40913515562,-14.2350577547835,1.8261444933282,-3.88547474471248,-9.03139351110214,-17.8563390102952,-1.912209695465,1.6158082962849,-22.1293782902968,-2.95591324525998,-25.2110572553382,-21.4121224314967,-5.50185772067802\r\n";
+const CASE3: &str = "-3.88059701492537,-2.2636815920398,-0.912370953011526,-1.89054726368159,-11.8159203980099,0.146591855791659,3,4,4,4,-10.8293368883947,-0.984601061110563,1.21278392036841,-9.92816446878843,-5.40447415429951,-10.9052092851823,-17.4465949630626,-1.96164587750448,4.42401613603857,-12.3131147108359,16.4661369448017,-21.2566781185137,9.84887887013376,-22.2337229349077,-2.19324193862935,-13.2901595272298,-15.6936071539831,-3.61660423903895,-5.28079017512342,-11.4012661337775,-3.3179908085013,-11.101856060903,-2.95204516387684,-13.4306010721495\r\n";
+
+const SHARED: &str = "/work/shared/benchmarks/tpcap";
+
+#[test]
+fn embedded_text_matches_the_shared_files() {
+    for (n, text) in [(1, CASE1), (2, CASE2), (3, CASE3)] {
+        let path = std::path::PathBuf::from(format!("{SHARED}/Case{n}.csv"));
+        if let Ok(file) = std::fs::read_to_string(&path) {
+            assert_eq!(file, text, "Case{n}");
+        } else {
+            eprintln!(
+                "{} not present; only the embedded copy is tested",
+                path.display()
+            );
+        }
+    }
 }
 
 #[test]
-fn shipped_cases_park() {
-    for n in 1..=3 {
-        let car = tpcap_vehicle();
-        let c = read(&case(n)).expect("reads");
-        let l = c.local(&car, 5.0).expect("local");
-        let margins = Margins::uniform(0.1);
-        let p = plan(
-            &l.world,
-            &car,
-            &margins,
-            l.start,
-            l.goal,
-            &HybridOptions::default(),
-        );
-        let p = match p {
-            Ok(p) => p,
-            Err(e) => panic!("case {n}: {e}"),
-        };
-        println!(
-            "case {n}: len {:.2} gears {} stats {:?}",
-            p.path.length_m(),
-            p.path.gear_changes(),
-            p.stats
-        );
-        assert!(check_path(&car, &l.world, &margins, &p.path).is_ok());
+fn the_files_read_as_documented() {
+    let c = parse("Case1.csv", CASE1).expect("Case1 parses");
+    assert_eq!(c.start.x, -16.0199004975124);
+    assert_eq!(c.goal.theta, 0.379494743668899);
+    assert_eq!(c.obstacles.len(), 3);
+    assert!(c.obstacles.iter().all(|o| o.len() == 4));
+    assert_eq!(c.obstacles[2][3], [-25.9516158063976, -23.6314156403333]);
+}
+
+/// Every shipped case: no driven step touches an obstacle (exact footprint, no
+/// margin), the plan keeps the 0.1 m margins, its curvature stays within
+/// tan(0.75) / 2.8, the plan ends on the goal and the driven end is within 0.1 m and 2
+/// degrees of it.
+#[test]
+fn shipped_cases_park_without_contact() {
+    let car = tpcap_vehicle();
+    let kappa_max = 0.75f64.tan() / 2.8;
+    for (n, text) in [(1, CASE1), (2, CASE2), (3, CASE3)] {
+        let case = parse(&format!("Case{n}.csv"), text).expect("parses");
+        let opts = SolveOptions::default();
         let mut ctrl = TwoStageController::paper_unoptimised();
-        let mut opts = TrackOptions::default();
-        opts.drive.dt_secs = 0.05;
-        let run = track_path_ff(&mut ctrl, &car, l.start, &p.path, &opts).expect("tracks");
-        let contacts = run
+        let s = match solve(&case, &car, &mut ctrl, &opts) {
+            Ok(s) => s,
+            Err(e) => panic!("Case{n}: {e}"),
+        };
+        let path = &s.plan.path;
+        assert!(check_path(&car, &s.local.world, &opts.margins, path).is_ok());
+        assert!(path.max_abs_kappa() <= kappa_max + 1e-12, "Case{n}");
+        let end = path.end().expect("plan");
+        assert!((end.position() - s.local.goal.position()).length() < 1e-6);
+        let contacts = s
+            .track
             .steps()
-            .filter(|s| check_pose(&car, &l.world, &Margins::ZERO, s.pose).is_err())
+            .filter(|st| check_pose(&car, &s.local.world, &Margins::ZERO, st.pose).is_err())
             .count();
+        assert_eq!(contacts, 0, "Case{n}");
+        assert_eq!(s.contacts, 0);
+        let fin = s.track.final_pose;
+        let goal = s.local.to_case(s.local.goal);
+        let fin_case = s.local.to_case(fin);
+        let d = (fin_case.position() - glam::DVec2::new(case.goal.x, case.goal.y)).length();
+        let h = autopark::angle::heading_error(fin.theta, goal.theta).to_degrees();
+        assert!(d < 0.1 && h < 2.0, "Case{n}: {d:.4} m {h:.3} deg");
+        assert_eq!(s.record.outcome, autopark::sim::Outcome::Parked);
+        // The solution ends where the car stopped, in the case's coordinates.
+        let last = s.solution_rows().last().copied().expect("rows");
+        assert!((last[1] - fin_case.x).abs() < 1e-9 && (last[2] - fin_case.y).abs() < 1e-9);
         println!(
-            "  final {:.4} m {:.3} deg reached {} dev {:.4} contacts {contacts}",
-            run.final_distance_m,
-            run.final_heading_error_rad.to_degrees(),
-            run.reached,
-            run.max_deviation_m
+            "Case{n}: plan {:.2} m, {} gear runs, {} expansions, {:.1} ms; final {:.4} m {:.3} deg",
+            path.length_m(),
+            path.gear_changes(),
+            s.plan.stats.expansions,
+            s.plan.stats.elapsed_ms,
+            d,
+            h
         );
     }
 }
