@@ -93,19 +93,29 @@ impl RouteSource for KernelRoutes {
         }
     }
 
+    /// The kernel's marking, with the car's token in the cell it stands in now (between
+    /// re-plans the token follows the car from region to region, as the paper's does),
+    /// and every space's Free and PG places.
     fn marking(
         &self,
         _scenario: &Scenario,
-        _pose: Pose,
+        pose: Pose,
         _occupied: &BTreeMap<String, bool>,
     ) -> BTreeMap<String, u32> {
-        let net = self.kernel.lot().net();
+        let lot = self.kernel.lot();
+        let net = lot.net();
         let m = self.kernel.marking();
+        let here = self.kernel.locate(pose).and_then(|c| lot.cell_place(c));
         net.places()
             .filter_map(|(id, p)| {
-                let n = m.tokens(id);
-                (n > 0 || p.id().starts_with("Free_") || p.id().starts_with("PG_"))
-                    .then(|| (p.id().to_string(), n))
+                let name = p.id();
+                let car_place = lot.cell_of_place(id).is_some() || name.starts_with("RFP_");
+                let n = match (car_place, here) {
+                    (true, Some(h)) => u32::from(h == id),
+                    _ => m.tokens(id),
+                };
+                (n > 0 || name.starts_with("Free_") || name.starts_with("PG_"))
+                    .then(|| (name.to_string(), n))
             })
             .collect()
     }

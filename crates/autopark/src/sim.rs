@@ -426,6 +426,15 @@ pub fn simulate_with_caches(
                     tokens: source.marking(&sc, st.pose, &occupied),
                 });
             }
+            if let Some(last) = markings.last() {
+                let now = source.marking(&sc, st.pose, &occupied);
+                if now != last.tokens {
+                    markings.push(MarkingRecord {
+                        t: abs_t,
+                        tokens: now,
+                    });
+                }
+            }
             let w = world_of(&sc, &extra_obstacles);
             if w.slack(&OrientedRect::footprint(&vehicle, st.pose), &Margins::ZERO)
                 .distance_m
