@@ -502,10 +502,22 @@ pub fn simulate_with_caches(
                 detail: reason.clone(),
             });
         }
-        markings.push(MarkingRecord {
-            t,
-            tokens: source.marking(&sc, pose, &occupied),
-        });
+        let mut tokens = source.marking(&sc, pose, &occupied);
+        if outcome == Outcome::Parked {
+            // park_k fired: the car's token and Free_k go, PG_k holds the car.
+            let pg = format!("PG_{}", plan.space);
+            let free = format!("Free_{}", plan.space);
+            for (place, n) in tokens.iter_mut() {
+                if *place == pg {
+                    *n = 1;
+                } else if *place == free
+                    || !(place.starts_with("Free_") || place.starts_with("PG_"))
+                {
+                    *n = 0;
+                }
+            }
+        }
+        markings.push(MarkingRecord { t, tokens });
         break;
     }
     if outcome == Outcome::Parked && collisions > 0 {
