@@ -83,6 +83,9 @@ pub struct HybridOptions {
     /// Clearance over the margins at which an escape is out; goals with at least this
     /// much get no escapes, metres.
     pub escape_clearance_m: f64,
+    /// Spacing of the quick pose test that rejects most analytic expansions before the
+    /// exact swept check, metres.
+    pub coarse_check_m: f64,
     /// Sample spacing of the returned path and of sampled checks, metres.
     pub sample_spacing_m: f64,
     /// Budget: most node expansions.
@@ -112,6 +115,7 @@ impl Default for HybridOptions {
             escape_after_expansions: 500,
             escape_move_max_m: 1.5,
             escape_clearance_m: 0.5,
+            coarse_check_m: 0.5,
             sample_spacing_m: 0.1,
             max_expansions: 200_000,
             max_time_s: 20.0,
@@ -332,6 +336,7 @@ fn check_options(o: &HybridOptions) -> Result<(), PlanError> {
     pos("sample_spacing_m", o.sample_spacing_m)?;
     pos("max_time_s", o.max_time_s)?;
     pos("escape_move_max_m", o.escape_move_max_m)?;
+    pos("coarse_check_m", o.coarse_check_m)?;
     nonneg_early("escape_clearance_m", o.escape_clearance_m)?;
     let nonneg = |field: &'static str, v: f64| {
         if v.is_finite() && v >= 0.0 {
@@ -691,7 +696,9 @@ pub fn plan(
             for (target, escape) in targets {
                 let (_, mut tail) =
                     rs_path::shortest(node.pose, target, radius, opts.sample_spacing_m)?;
-                if check_path(vehicle, world, margins, &tail).is_err() {
+                if coarse_contact(world, vehicle, margins, &tail, opts.coarse_check_m)
+                    || check_path(vehicle, world, margins, &tail).is_err()
+                {
                     continue;
                 }
                 if let Some(e) = escape {
@@ -771,6 +778,34 @@ pub fn plan(
         expansions: stats.expansions,
         elapsed_s: t0.elapsed().as_secs_f64(),
     })
+}
+
+/// Whether a sample of `path` every `spacing` metres (and its end) breaks a margin.
+/// Most analytic expansions fail, and usually at a pose that plainly overlaps an
+/// obstacle; this finds those with a few slack evaluations, before the exact swept
+/// check (which creeps along in steps of the clearance) is run on the rest.
+fn coarse_contact(
+    world: &World,
+    vehicle: &Vehicle,
+    margins: &Margins,
+    path: &Path,
+    spacing: f64,
+) -> bool {
+    for seg in &path.segments {
+        let mut next = 0.0;
+        let n = seg.points.len();
+        for (i, p) in seg.points.iter().enumerate() {
+            if p.s + 1e-12 < next && i + 1 != n {
+                continue;
+            }
+            next = p.s + spacing;
+            let sl = world.slack(&OrientedRect::footprint(vehicle, p.pose), margins);
+            if sl.slack_m < CONTACT_TOLERANCE_M {
+                return true;
+            }
+        }
+    }
+    false
 }
 
 /// Search cost of driving `segs` after a primitive of `gear` and steering `steer`, with
