@@ -1,5 +1,6 @@
 //! `autopark`: plan, check, simulate and draw autonomous parking.
 
+mod batch;
 mod check;
 mod drive;
 mod fuzzy_cmd;
@@ -49,6 +50,8 @@ enum Command {
     Tune(tune::Args),
     /// Plan a path by GA from the scenario's start (Eq. 11; Fig. 26).
     Plan(plan::Args),
+    /// Run many randomised variations of a scenario in parallel; write batch.csv, summary.json, distributions.png.
+    Batch(batch::Args),
     /// Solve a TPCAP benchmark case with hybrid A*; write run.json, trajectory.csv, solution.csv.
     Tpcap(tpcap::Args),
 }
@@ -68,6 +71,7 @@ fn main() {
         Command::Tune(a) => tune::run(a),
         Command::Plan(a) => plan::run(a),
         Command::Tpcap(a) => tpcap::run(a),
+        Command::Batch(a) => batch::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

@@ -10,6 +10,7 @@
 
 pub mod angle;
 pub mod arcs;
+pub mod batch;
 pub mod connect;
 pub mod controller;
 pub mod drive;
