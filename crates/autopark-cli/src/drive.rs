@@ -303,9 +303,15 @@ pub fn draw_trajectories(
     let b = view_bounds(setup.scenario.as_ref(), &setup.vehicle, poses);
     let (w, h) = size_long(b, 800.0);
     let n = panels.len().max(1) as u32;
-    let root = BitMapBackend::new(file, (w * n, h + 20)).into_drawing_area();
+    // Side by side for a tall box (the paper's Fig. 19), stacked for a wide lot.
+    let (size, grid) = if w > h {
+        ((w, (h + 20) * n), (n as usize, 1))
+    } else {
+        ((w * n, h + 20), (1, n as usize))
+    };
+    let root = BitMapBackend::new(file, size).into_drawing_area();
     root.fill(&WHITE).map_err(pe)?;
-    let areas = root.split_evenly((1, n as usize));
+    let areas = root.split_evenly(grid);
     for (area, (title, steps, colour)) in areas.iter().zip(panels) {
         let mut chart = ChartBuilder::on(area)
             .caption(*title, ("sans-serif", 18))

@@ -338,7 +338,13 @@ fn draw_convergence(file: &Path, history: &[GenerationRecord], weights: [f64; 3]
             (lo.min(v), hi.max(v))
         });
         let (lo, hi) = if lo.is_finite() { (lo, hi) } else { (0.0, 1.0) };
-        let pad = ((hi - lo) * 0.08).max(0.05 * hi.abs().max(1e-3));
+        // N_g is a count: whole numbers on its axis, one step of room either side.
+        let integer = name.starts_with("N_g");
+        let pad = if integer {
+            1.0
+        } else {
+            ((hi - lo) * 0.08).max(0.05 * hi.abs().max(1e-3))
+        };
         let mut chart = ChartBuilder::on(area)
             .caption(name, ("sans-serif", 16))
             .margin(10)
@@ -346,9 +352,22 @@ fn draw_convergence(file: &Path, history: &[GenerationRecord], weights: [f64; 3]
             .y_label_area_size(50)
             .build_cartesian_2d(0.0..g_max, (lo - pad)..(hi + pad))
             .map_err(pe)?;
+        let y_labels = if integer {
+            ((hi - lo) as usize + 3).min(12)
+        } else {
+            10
+        };
         chart
             .configure_mesh()
             .x_desc("generation")
+            .y_labels(y_labels)
+            .y_label_formatter(&|v| {
+                if integer {
+                    format!("{v:.0}")
+                } else {
+                    format!("{v:.3}")
+                }
+            })
             .draw()
             .map_err(pe)?;
         let multi = series.len() > 1;
