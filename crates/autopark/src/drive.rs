@@ -184,8 +184,8 @@ fn track_segment(
         .max(((len / (cruise * 0.1 * opts.drive.dt_secs)) as usize).saturating_mul(2));
     for _ in 0..max_steps {
         let seen = faults.measure(*pose);
-        let (s_car, _) = project(seg, seen.position(), &mut j);
-        max_dev = max_dev.max(distance_to(seg, pose.position()));
+        let (s_car, _) = seg.project(seen.position(), &mut j, 80);
+        max_dev = max_dev.max(seg.distance_to(pose.position()));
         let along = gear.sign() * seen.to_local(&end).x; // < 0 before the end line
         let remaining = (-along).max(0.0);
         let v_mag = opts.drive.speed_at(cruise, remaining);
@@ -252,49 +252,4 @@ fn track_segment(
         max_deviation_m: max_dev,
         correction: false,
     })
-}
-
-/// Distance from `p` to the segment's polyline.
-fn distance_to(seg: &Segment, p: DVec2) -> f64 {
-    seg.points.windows(2).fold(f64::INFINITY, |m, w| {
-        let (a, b) = (w[0].pose.position(), w[1].pose.position());
-        let ab = b - a;
-        let u = if ab.length_squared() > 0.0 {
-            ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        m.min((a + ab * u - p).length())
-    })
-}
-
-/// Arc length of the projection of `p` on the segment's polyline and the distance to it,
-/// searching a window forward from the last index so progress is monotone.
-fn project(seg: &Segment, p: DVec2, j: &mut usize) -> (f64, f64) {
-    let pts = &seg.points;
-    let lo = j.saturating_sub(2);
-    let hi = (*j + 80).min(pts.len().saturating_sub(1));
-    let mut best = (f64::INFINITY, *j, 0.0);
-    for i in lo..hi {
-        let (Some(a), Some(b)) = (pts.get(i), pts.get(i + 1)) else {
-            continue;
-        };
-        let (pa, pb) = (a.pose.position(), b.pose.position());
-        let ab = pb - pa;
-        let u = if ab.length_squared() > 0.0 {
-            ((p - pa).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        let d = (pa + ab * u - p).length();
-        if d < best.0 {
-            best = (d, i, u);
-        }
-    }
-    *j = best.1;
-    match (pts.get(best.1), pts.get(best.1 + 1)) {
-        (Some(a), Some(b)) => (a.s + best.2 * (b.s - a.s), best.0),
-        (Some(a), None) => (a.s, best.0),
-        _ => (0.0, best.0),
-    }
 }

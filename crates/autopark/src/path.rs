@@ -139,6 +139,39 @@ impl Segment {
         }
     }
 
+    /// Projects `p` on the segment's polyline, searching the `window` pieces after
+    /// `*hint` (and two before), so that progress stays monotone along a path that comes
+    /// back near itself; updates `*hint`. Returns the arc length of the projection and
+    /// the distance to it.
+    pub fn project(&self, p: glam::DVec2, hint: &mut usize, window: usize) -> (f64, f64) {
+        let pts = &self.points;
+        let lo = hint.saturating_sub(2);
+        let hi = (*hint + window).min(pts.len().saturating_sub(1));
+        let mut best = (f64::INFINITY, *hint, 0.0);
+        for i in lo..hi {
+            let (Some(a), Some(b)) = (pts.get(i), pts.get(i + 1)) else {
+                continue;
+            };
+            let (u, d) = piece_projection(a.pose.position(), b.pose.position(), p);
+            if d < best.0 {
+                best = (d, i, u);
+            }
+        }
+        *hint = best.1;
+        match (pts.get(best.1), pts.get(best.1 + 1)) {
+            (Some(a), Some(b)) => (a.s + best.2 * (b.s - a.s), best.0),
+            (Some(a), None) => (a.s, (a.pose.position() - p).length()),
+            _ => (0.0, f64::INFINITY),
+        }
+    }
+
+    /// Distance from `p` to the segment's polyline (all pieces).
+    pub fn distance_to(&self, p: glam::DVec2) -> f64 {
+        self.points.windows(2).fold(f64::INFINITY, |m, w| {
+            m.min(piece_projection(w[0].pose.position(), w[1].pose.position(), p).1)
+        })
+    }
+
     /// Largest |curvature| over the samples.
     pub fn max_abs_kappa(&self) -> f64 {
         self.points.iter().fold(0.0, |m, p| m.max(p.kappa.abs()))
@@ -165,6 +198,17 @@ impl Segment {
             a.pose.theta + t * dth,
         ))
     }
+}
+
+/// Where `p` projects on the piece `ab` (fraction in [0, 1]) and how far it is from it.
+fn piece_projection(a: glam::DVec2, b: glam::DVec2, p: glam::DVec2) -> (f64, f64) {
+    let ab = b - a;
+    let u = if ab.length_squared() > 0.0 {
+        ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (u, (a + ab * u - p).length())
 }
 
 /// A whole manoeuvre: segments in driving order.

@@ -208,7 +208,6 @@ fn track_segment(
     cruise: f64,
     opts: &TrackOptions,
 ) -> Result<SegmentRun, ControllerError> {
-    let pts: Vec<DVec2> = seg.points.iter().map(|p| p.pose.position()).collect();
     let len = seg.length_m();
     let end = seg.end().unwrap_or(*pose);
     let gear = seg.gear;
@@ -237,8 +236,8 @@ fn track_segment(
     };
     for _ in 0..opts.drive.max_steps {
         let here = pose.position();
-        max_dev = max_dev.max(distance_to_polyline(&pts, here));
-        let s_car = progress(&seg.points, &pts, here, &mut j);
+        max_dev = max_dev.max(seg.distance_to(here));
+        let (s_car, _) = seg.project(here, &mut j, 60);
         let along = gear.sign() * pose.to_local(&end).x;
         if along >= 0.0 && len - s_car < opts.look_ahead_m.max(1.0) {
             break;
@@ -267,48 +266,5 @@ fn track_segment(
         final_heading_error_rad: h,
         max_deviation_m: max_dev,
         correction: false,
-    })
-}
-
-/// Arc length of the projection of `p` on the reference, searching forward from
-/// the last index so that progress is monotone along self-approaching paths.
-fn progress(points: &[crate::path::PathPoint], pts: &[DVec2], p: DVec2, j: &mut usize) -> f64 {
-    let lo = j.saturating_sub(2);
-    let hi = (*j + 60).min(pts.len().saturating_sub(1));
-    let mut best = (f64::INFINITY, *j, 0.0);
-    for i in lo..hi {
-        let (Some(&a), Some(&b)) = (pts.get(i), pts.get(i + 1)) else {
-            continue;
-        };
-        let ab = b - a;
-        let u = if ab.length_squared() > 0.0 {
-            ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        let d = (a + ab * u - p).length();
-        if d < best.0 {
-            best = (d, i, u);
-        }
-    }
-    *j = best.1;
-    match (points.get(best.1), points.get(best.1 + 1)) {
-        (Some(a), Some(b)) => a.s + best.2 * (b.s - a.s),
-        (Some(a), None) => a.s,
-        _ => 0.0,
-    }
-}
-
-/// Distance from `p` to the polyline through `pts`.
-fn distance_to_polyline(pts: &[DVec2], p: DVec2) -> f64 {
-    pts.windows(2).fold(f64::INFINITY, |m, w| {
-        let (a, b) = (w[0], w[1]);
-        let ab = b - a;
-        let u = if ab.length_squared() > 0.0 {
-            ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        m.min((a + ab * u - p).length())
     })
 }
