@@ -141,6 +141,9 @@ pub struct SimStep {
     pub gear: Gear,
     /// Index of the plan being driven.
     pub plan: usize,
+    /// Index of the segment of that plan being driven (past the plan's segments: an
+    /// end correction).
+    pub segment: usize,
     /// Distance to the steering goal, m.
     pub d_e: f64,
     /// u1, rad.
@@ -386,7 +389,12 @@ pub fn simulate_with_caches(
             }
         };
         let mut last_t = 0.0;
-        for st in run.steps() {
+        let tagged = run
+            .segments
+            .iter()
+            .enumerate()
+            .flat_map(|(k, seg)| seg.steps.iter().map(move |st| (k, st)));
+        for (segment, st) in tagged {
             let abs_t = t + st.t;
             last_t = st.t;
             let mut interrupt: Option<String> = None;
@@ -451,6 +459,7 @@ pub fn simulate_with_caches(
                 v: st.v_mps,
                 gear: st.gear,
                 plan: plan_index,
+                segment,
                 d_e: st.d_e_m,
                 u1: st.u1_rad,
                 u2: st.u2_rad,
