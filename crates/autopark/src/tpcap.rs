@@ -539,13 +539,13 @@ impl Solved {
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum SolveError {
     /// The local problem could not be built.
-    #[error("{0}")]
+    #[error("building the local problem failed")]
     Local(#[from] LocalError),
     /// Hybrid A* found no plan.
-    #[error("planning: {0}")]
+    #[error("planning failed")]
     Plan(#[from] PlanError),
     /// The controller refused the path or its settings.
-    #[error("tracking: {0}")]
+    #[error("tracking failed")]
     Track(#[from] ControllerError),
 }
 
@@ -574,7 +574,12 @@ pub fn solve(
     let mut steps = Vec::new();
     let mut driven = 0.0;
     let mut prev: Option<Pose> = None;
-    for st in track.steps() {
+    let tagged = track
+        .segments
+        .iter()
+        .enumerate()
+        .flat_map(|(k, seg)| seg.steps.iter().map(move |st| (k, st)));
+    for (segment, st) in tagged {
         if check_pose(vehicle, &local.world, &Margins::ZERO, st.pose).is_err() {
             contacts += 1;
         }
@@ -591,6 +596,7 @@ pub fn solve(
             v: st.v_mps,
             gear: st.gear,
             plan: 0,
+            segment,
             d_e: st.d_e_m,
             u1: st.u1_rad,
             u2: st.u2_rad,
