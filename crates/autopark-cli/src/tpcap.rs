@@ -4,6 +4,7 @@
 use anyhow::{Context, Result};
 use autopark::controller::TwoStageController;
 use autopark::geometry::Margins;
+use autopark::sim::Outcome;
 use autopark::tpcap::{read, solve, tpcap_vehicle, SolveOptions, Solved};
 use clap::Parser;
 use std::io::Write;
@@ -39,6 +40,10 @@ pub fn run(a: Args) -> Result<()> {
         .with_context(|| format!("solving {}", a.case.display()))?;
     write_outputs(&solved, &a.out)?;
     print_summary(&solved, &a.out);
+    // A run that did not park is a failure for scripts, after its files are written.
+    if solved.record.outcome != Outcome::Parked {
+        anyhow::bail!("{}: not parked: {}", a.case.display(), solved.record.reason);
+    }
     Ok(())
 }
 
@@ -92,9 +97,10 @@ fn print_summary(s: &Solved, out: &Path) {
         println!("outcome       {outcome} ({})", r.reason);
     }
     println!(
-        "plan          {:.2} m, {} gear runs, {} expansions, {:.1} ms",
+        "plan          {:.2} m, {} gear runs ({} gear changes), {} expansions, {:.1} ms",
         s.plan.path.length_m(),
         s.plan.path.gear_changes(),
+        s.plan.path.gear_changes().saturating_sub(1),
         s.plan.stats.expansions,
         s.plan.stats.elapsed_ms
     );

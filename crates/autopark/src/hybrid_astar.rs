@@ -208,7 +208,10 @@ pub enum PlanError {
 }
 
 fn obstacle_name(o: Option<usize>) -> String {
-    o.map_or_else(|| "the boundary".to_string(), |i| format!("obstacle {i}"))
+    o.map_or_else(
+        || "the boundary".to_string(),
+        |i| format!("obstacle index {i}"),
+    )
 }
 
 /// What a search did.

@@ -47,7 +47,7 @@ fn assert_parks(c: &TpcapCase, opts: &SolveOptions) -> Solved {
     let mut ctrl = TwoStageController::paper_unoptimised();
     let s = match solve(c, &car, &mut ctrl, opts) {
         Ok(s) => s,
-        Err(e) => panic!("{}: {e}", c.name),
+        Err(e) => panic!("{}: {e}: {:?}", c.name, std::error::Error::source(&e)),
     };
     let path = &s.plan.path;
     assert!(

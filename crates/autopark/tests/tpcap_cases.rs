@@ -53,7 +53,7 @@ fn shipped_cases_park_without_contact() {
         let mut ctrl = TwoStageController::paper_unoptimised();
         let s = match solve(&case, &car, &mut ctrl, &opts) {
             Ok(s) => s,
-            Err(e) => panic!("Case{n}: {e}"),
+            Err(e) => panic!("Case{n}: {e}: {:?}", std::error::Error::source(&e)),
         };
         let path = &s.plan.path;
         assert!(check_path(&car, &s.local.world, &opts.margins, path).is_ok());
