@@ -13,6 +13,7 @@ use autopark::geometry::check_path;
 use autopark::kernel_routes::KernelRoutes;
 use autopark::optimiser::{space_caches, Optimiser, OptimiserConfig, RouteSpec, SpaceCache};
 use autopark::path::Path;
+use autopark::quintic::Quintic;
 use autopark::scenario::Scenario;
 use autopark::sim::RouteSource;
 use autopark::vehicle::Pose;
@@ -46,6 +47,7 @@ fn breakdown(sc: &Scenario, caches: &[SpaceCache], routes: &[RouteSpec], total_m
     let k = sc.vehicle.kappa_max();
     let (mut t_join, mut t_check, mut t_decode, mut t_obj) = (0.0, 0.0, 0.0, 0.0);
     let (mut joined_ok, mut feasible) = (0, 0);
+    let (mut t_assemble, mut samples_total) = (0.0, 0usize);
     for values in &samples {
         let t = Instant::now();
         let decoded = opt.decode(sc.start, routes, values);
@@ -95,11 +97,19 @@ fn breakdown(sc: &Scenario, caches: &[SpaceCache], routes: &[RouteSpec], total_m
         t_join += t.elapsed().as_secs_f64();
         if ok {
             joined_ok += 1;
+            let t = Instant::now();
             let mut path = Path::new(segments);
             path.extend(manoeuvre.clone());
+            t_assemble += t.elapsed().as_secs_f64();
+            samples_total += path.segments.iter().map(|s| s.points.len()).sum::<usize>();
             let t = Instant::now();
-            black_box(check_path(&sc.vehicle, &world, &sc.margins, &path).is_ok());
+            let clear = check_path(&sc.vehicle, &world, &sc.margins, &path).is_ok();
             t_check += t.elapsed().as_secs_f64();
+            if clear {
+                let t = Instant::now();
+                black_box(autopark::arcs::merge_runs(path));
+                t_assemble += t.elapsed().as_secs_f64();
+            }
         }
     }
     let ms = |s: f64| s * 1e3;
@@ -118,7 +128,41 @@ fn breakdown(sc: &Scenario, caches: &[SpaceCache], routes: &[RouteSpec], total_m
         "  collision check of the joined paths: {:.1} ms",
         ms(t_check)
     );
+    eprintln!(
+        "  path assembly (manoeuvre copy, merge of runs): {:.1} ms",
+        ms(t_assemble)
+    );
+    eprintln!(
+        "  joined paths hold {:.0} samples on average (5 cm spacing)",
+        samples_total as f64 / f64::from(joined_ok.max(1))
+    );
     eprintln!("  objectives of the feasible ones: {:.1} ms", ms(t_obj));
+    // The pieces of a join: the quintic's curvature check (65 samples and a
+    // golden-section refinement) and the bisection for the shortest feasible
+    // quintic (60 curvature checks), per call.
+    let n = 1000;
+    let t = Instant::now();
+    for i in 0..n {
+        let q = Quintic {
+            x_e: -8.0 - f64::from(i % 17),
+            y_e: 0.5 + f64::from(i % 11) * 0.5,
+        };
+        black_box(q.is_feasible(k));
+    }
+    let per_check = t.elapsed().as_secs_f64() / f64::from(n);
+    let t = Instant::now();
+    for i in 0..n {
+        black_box(Quintic::min_length_for_offset(
+            0.5 + f64::from(i % 11) * 0.5,
+            k,
+        ));
+    }
+    let per_min = t.elapsed().as_secs_f64() / f64::from(n);
+    eprintln!(
+        "  per call: Quintic::is_feasible {:.2} us, Quintic::min_length_for_offset {:.1} us",
+        per_check * 1e6,
+        per_min * 1e6
+    );
 }
 
 fn bench(c: &mut Criterion) {
