@@ -24,6 +24,8 @@ use std::path::{Path, PathBuf};
 #[derive(clap::Args)]
 pub struct Args {
     /// Scenario file (TOML): start at its start, seek its first free space's goal pose.
+    /// Goal seeking only: obstacles are drawn and contacts counted, not avoided; a
+    /// parallel space is usually entered with --reverse.
     scenario: Option<PathBuf>,
     /// Start pose as x,y,theta_deg (overrides the scenario's).
     #[arg(long, value_parser = parse_pose, allow_hyphen_values = true)]
@@ -37,7 +39,8 @@ pub struct Args {
     /// Drive in reverse (the virtual-car rule of §4).
     #[arg(long)]
     reverse: bool,
-    /// Output directory.
+    /// Output directory: trajectory.csv (t [s], x, y [m], theta, phi [rad], v [m/s]),
+    /// trajectory.png, responses.png.
     #[arg(long, default_value = "out/drive")]
     out: PathBuf,
 }

@@ -31,7 +31,7 @@ pub struct Args {
     /// GA seed (default: the scenario's).
     #[arg(long)]
     seed: Option<u64>,
-    /// Output directory.
+    /// Output directory: plan.json, history.csv, plan.png, convergence.png.
     #[arg(long, default_value = "out/plan")]
     out: PathBuf,
 }

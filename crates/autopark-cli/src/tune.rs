@@ -47,7 +47,8 @@ pub struct Args {
     /// GA seed.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Output directory.
+    /// Output directory: controller.fll (load it with --controller), tuning.csv,
+    /// trajectories.png, membership.png, responses.png.
     #[arg(long, default_value = "out/tune")]
     out: PathBuf,
 }
