@@ -21,8 +21,9 @@ pub struct Args {
     /// Clearance the plan keeps from every obstacle and the area's edge, metres.
     #[arg(long, default_value_t = 0.1)]
     pub margin: f64,
-    /// Wall-time budget of the search, seconds.
-    #[arg(long, default_value_t = 20.0)]
+    /// Wall-time budget of each search, seconds (smaller fallback margins are tried
+    /// when a search fails).
+    #[arg(long, default_value_t = 10.0)]
     pub max_time: f64,
 }
 
@@ -104,6 +105,10 @@ fn print_summary(s: &Solved, out: &Path) {
         s.plan.stats.expansions,
         s.plan.stats.elapsed_ms
     );
+    println!("margin        {:.3} m", s.margins.other_m);
+    for (m, why) in &s.failed_attempts {
+        println!("fallback      margin {:.3} m failed: {why}", m.other_m);
+    }
     println!("driven        {:.2} m", r.length_m);
     println!(
         "final error   {:.4} m, {:.3} deg",

@@ -487,6 +487,12 @@ pub struct SolveOptions {
     pub search: HybridOptions,
     /// Control step of the tracking run, seconds.
     pub dt_s: f64,
+    /// Uniform margins to fall back on, in order, when the search fails with
+    /// `margins` (budget or exhausted): a space too tight for 0.1 m may take 0.05 m.
+    pub fallback_margins_m: Vec<f64>,
+    /// Expansion budget of every search but the last, so that a margin that is too
+    /// large fails quickly; the last search has `search.max_expansions`.
+    pub fallback_after_expansions: usize,
 }
 
 impl Default for SolveOptions {
@@ -498,6 +504,8 @@ impl Default for SolveOptions {
             boundary_margin_m: 5.0,
             search: HybridOptions::default(),
             dt_s: 0.05,
+            fallback_margins_m: vec![0.05, 0.02],
+            fallback_after_expansions: 30_000,
         }
     }
 }
@@ -513,6 +521,10 @@ pub struct Solved {
     pub track: TrackRun,
     /// Driven steps whose footprint touches an obstacle or leaves the area (no margin).
     pub contacts: usize,
+    /// The margins the plan kept (see [`solve`]).
+    pub margins: Margins,
+    /// Searches that failed before the one that succeeded: margins and why.
+    pub failed_attempts: Vec<(Margins, String)>,
     /// The whole run as `run.json` holds it (local frame).
     pub record: RunRecord,
 }
@@ -549,8 +561,79 @@ pub enum SolveError {
     Track(#[from] ControllerError),
 }
 
+/// `margins` capped at half the zero-margin clearance of the start and goal footprints,
+/// so that a case whose start or goal is closer to an obstacle than the margin is still
+/// planned (every other pose then keeps that smaller margin).
+fn capped(m: Margins, local: &LocalProblem, vehicle: &Vehicle) -> Margins {
+    let clear = |p: Pose| {
+        local
+            .world
+            .slack(
+                &crate::geometry::OrientedRect::footprint(vehicle, p),
+                &Margins::ZERO,
+            )
+            .slack_m
+    };
+    let c = 0.5 * clear(local.start).min(clear(local.goal)).max(0.0);
+    Margins {
+        wall_m: m.wall_m.min(c),
+        kerb_m: m.kerb_m.min(c),
+        parked_car_m: m.parked_car_m.min(c),
+        other_m: m.other_m.min(c),
+    }
+}
+
+type Attempts = Vec<(Margins, String)>;
+
+/// Hybrid A* with `opts.margins`, then with each fallback margin while the search runs
+/// out of budget or of nodes.
+fn plan_with_fallbacks(
+    local: &LocalProblem,
+    vehicle: &Vehicle,
+    opts: &SolveOptions,
+) -> Result<(HybridPlan, Margins, Attempts), SolveError> {
+    let ladder = std::iter::once(opts.margins)
+        .chain(opts.fallback_margins_m.iter().map(|&m| Margins::uniform(m)));
+    let mut failed = Vec::new();
+    let mut last = None;
+    for m in ladder {
+        let m = capped(m, local, vehicle);
+        if failed.iter().any(|(f, _)| *f == m) {
+            continue;
+        }
+        match hybrid_astar::plan(
+            &local.world,
+            vehicle,
+            &m,
+            local.start,
+            local.goal,
+            &opts.search,
+        ) {
+            Ok(p) => return Ok((p, m, failed)),
+            Err(
+                e @ (PlanError::Exhausted { .. }
+                | PlanError::ExpansionBudget { .. }
+                | PlanError::TimeBudget { .. }),
+            ) => {
+                failed.push((m, e.to_string()));
+                last = Some(e);
+            }
+            Err(e) => return Err(e.into()),
+        }
+    }
+    Err(last
+        .unwrap_or(PlanError::Exhausted {
+            expansions: 0,
+            elapsed_s: 0.0,
+        })
+        .into())
+}
+
 /// Plans the case with hybrid A* and drives the plan with the two-stage controller
 /// (curvature feed-forward plus fuzzy feedback), checking every step for contact.
+///
+/// The plan keeps `opts.margins`, capped at half the clearance of the start and goal
+/// footprints; when the search fails with them, the fallback margins are tried in turn.
 pub fn solve(
     case: &TpcapCase,
     vehicle: &Vehicle,
@@ -559,14 +642,7 @@ pub fn solve(
 ) -> Result<Solved, SolveError> {
     let t0 = std::time::Instant::now();
     let local = case.local(vehicle, opts.boundary_margin_m)?;
-    let plan = hybrid_astar::plan(
-        &local.world,
-        vehicle,
-        &opts.margins,
-        local.start,
-        local.goal,
-        &opts.search,
-    )?;
+    let (plan, margins, failed_attempts) = plan_with_fallbacks(&local, vehicle, opts)?;
     let mut track_opts = TrackOptions::default();
     track_opts.drive.dt_secs = opts.dt_s;
     let track = track_path_ff(ctrl, vehicle, local.start, &plan.path, &track_opts)?;
@@ -691,6 +767,8 @@ pub fn solve(
         plan,
         track,
         contacts,
+        margins,
+        failed_attempts,
         record,
     })
 }

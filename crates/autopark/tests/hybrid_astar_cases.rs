@@ -51,7 +51,7 @@ fn assert_parks(c: &TpcapCase, opts: &SolveOptions) -> Solved {
     };
     let path = &s.plan.path;
     assert!(
-        check_path(&car, &s.local.world, &opts.margins, path).is_ok(),
+        check_path(&car, &s.local.world, &s.margins, path).is_ok(),
         "{}: plan breaks the margins",
         c.name
     );
@@ -265,4 +265,31 @@ fn coordinates_near_1e9_give_the_plan_of_the_local_case() {
     let last = rows.last().expect("rows");
     assert!((last[1] - far.goal.x).abs() < 0.1 && (last[2] - far.goal.y).abs() < 0.1);
     assert!(last[1] > 0.99e9 && last[2] < -0.99e9);
+}
+
+#[test]
+fn a_space_too_tight_for_the_margin_falls_back_to_a_smaller_one() {
+    // The 0.6 m space again with the default options: 0.1 m fails within the first
+    // search's 30 000 expansions, 0.05 m parks.
+    let s = assert_parks(&parallel(0.6, 0.4), &SolveOptions::default());
+    assert_eq!(s.margins, Margins::uniform(0.05));
+    assert_eq!(s.failed_attempts.len(), 1);
+    assert_eq!(s.failed_attempts[0].0, Margins::uniform(0.1));
+}
+
+#[test]
+fn a_start_closer_than_the_margin_caps_it_at_half_the_clearance() {
+    // A box 0.04 m to the left of the start footprint: the margin becomes 0.02 m.
+    let car = tpcap_vehicle();
+    let start = Pose::new(0.0, 0.0, 0.0);
+    let left = 0.5 * car.width + 0.04;
+    let c = case(
+        "tight start",
+        start,
+        Pose::new(12.0, -1.0, 0.0),
+        vec![aabb(-2.0, left, 4.0, left + 1.0)],
+    );
+    let s = assert_parks(&c, &SolveOptions::default());
+    assert!((s.margins.other_m - 0.02).abs() < 1e-9, "{:?}", s.margins);
+    assert!(s.failed_attempts.is_empty());
 }
