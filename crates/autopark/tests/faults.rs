@@ -175,14 +175,14 @@ fn target_taken_during_the_final_reverse_stops_without_contact() {
     assert!(!rev.is_empty(), "the first plan ends in reverse");
     // The last step of that manoeuvre at which the car is still clear of the space:
     // another car can take the space only while ours is not in it.
-    let clear = |s: &&&autopark::sim::SimStep| {
+    let clear = |s: &&&autopark::sim::SimStep| -> bool {
         let fp = OrientedRect::footprint(&base.vehicle, Pose::new(s.x, s.y, s.theta));
         outline.slack(&fp, &Margins::ZERO).distance_m > 0.05
     };
     let at = rev
         .iter()
-        .filter(clear)
-        .last()
+        .rev()
+        .find(clear)
         .expect("the manoeuvre starts outside");
     let mut sc = base.clone();
     sc.events.push(Event {
