@@ -83,6 +83,12 @@ pub struct HybridOptions {
     /// Clearance over the margins at which an escape is out; goals with at least this
     /// much get no escapes, metres.
     pub escape_clearance_m: f64,
+    /// Weight of the heuristic in `f = g + w h`: above 1 the search is greedier (fewer
+    /// expansions, plans up to `w` times the optimal cost).
+    pub heuristic_weight: f64,
+    /// How many of the shortest Reeds-Shepp words each analytic expansion tries, in
+    /// order of length (1 = only the shortest).
+    pub analytic_candidates: usize,
     /// Spacing of the quick pose test that rejects most analytic expansions before the
     /// exact swept check, metres.
     pub coarse_check_m: f64,
@@ -115,6 +121,8 @@ impl Default for HybridOptions {
             escape_after_expansions: 500,
             escape_move_max_m: 1.5,
             escape_clearance_m: 0.5,
+            heuristic_weight: 1.5,
+            analytic_candidates: 1,
             coarse_check_m: 0.5,
             sample_spacing_m: 0.1,
             max_expansions: 200_000,
@@ -357,6 +365,13 @@ fn check_options(o: &HybridOptions) -> Result<(), PlanError> {
     nonneg("steer_change_cost", o.steer_change_cost)?;
     nonneg("analytic_near_m", o.analytic_near_m)?;
     nonneg("unbounded_margin_m", o.unbounded_margin_m)?;
+    if !(o.heuristic_weight.is_finite() && o.heuristic_weight >= 1.0) {
+        return Err(PlanError::InvalidOption {
+            field: "heuristic_weight",
+            value: o.heuristic_weight.to_string(),
+            rule: "must be finite and >= 1",
+        });
+    }
     if !(o.reverse_cost.is_finite() && o.reverse_cost >= 1.0) {
         return Err(PlanError::InvalidOption {
             field: "reverse_cost",
@@ -650,7 +665,7 @@ pub fn plan(
     let mut open = BinaryHeap::new();
     let mut seq = 0u64;
     open.push(QItem {
-        f: rs_len(start).max(grid.dist_at(start.position())),
+        f: opts.heuristic_weight * rs_len(start).max(grid.dist_at(start.position())),
         seq,
         node: 0,
     });
@@ -697,13 +712,11 @@ pub fn plan(
                     .map(|e| (e.end, Some(e))),
             );
             for (target, escape) in targets {
-                let (_, mut tail) =
-                    rs_path::shortest(node.pose, target, radius, opts.sample_spacing_m)?;
-                if coarse_contact(world, vehicle, margins, &tail, opts.coarse_check_m)
-                    || check_path(vehicle, world, margins, &tail).is_err()
-                {
+                let Some(mut tail) =
+                    clear_tail(world, vehicle, margins, node.pose, target, radius, opts)?
+                else {
                     continue;
-                }
+                };
                 if let Some(e) = escape {
                     tail.segments.extend(e.back.iter().cloned());
                 }
@@ -770,7 +783,7 @@ pub fn plan(
                 seq += 1;
                 stats.generated += 1;
                 open.push(QItem {
-                    f: g + rs_len(end).max(gd),
+                    f: g + opts.heuristic_weight * rs_len(end).max(gd),
                     seq,
                     node: nodes.len() - 1,
                 });
@@ -781,6 +794,39 @@ pub fn plan(
         expansions: stats.expansions,
         elapsed_s: t0.elapsed().as_secs_f64(),
     })
+}
+
+/// The first of the `analytic_candidates` shortest Reeds-Shepp paths from `from` to
+/// `to` that keeps the margins, if any.
+fn clear_tail(
+    world: &World,
+    vehicle: &Vehicle,
+    margins: &Margins,
+    from: Pose,
+    to: Pose,
+    radius: f64,
+    o: &HybridOptions,
+) -> Result<Option<Path>, PlanError> {
+    let a = (from.x, from.y, from.theta);
+    let b = (to.x, to.y, to.theta);
+    let words = if o.analytic_candidates <= 1 {
+        vec![reeds_shepp::solve(a, b, radius)?]
+    } else {
+        let mut all = reeds_shepp::all_paths(a, b, radius);
+        all.sort_by(|p, q| p.length.total_cmp(&q.length));
+        all.dedup_by(|p, q| (p.length - q.length).abs() < 1e-9 && p.word() == q.word());
+        all.truncate(o.analytic_candidates);
+        all
+    };
+    for rs in &words {
+        let tail = rs_path::to_path(rs, from, radius, o.sample_spacing_m)?;
+        if !coarse_contact(world, vehicle, margins, &tail, o.coarse_check_m)
+            && check_path(vehicle, world, margins, &tail).is_ok()
+        {
+            return Ok(Some(tail));
+        }
+    }
+    Ok(None)
 }
 
 /// Whether a sample of `path` every `spacing` metres (and its end) breaks a margin.
