@@ -74,8 +74,17 @@ fn shipped_cases_park_without_contact() {
         let h = autopark::angle::heading_error(fin.theta, goal.theta).to_degrees();
         assert!(d < 0.1 && h < 2.0, "Case{n}: {d:.4} m {h:.3} deg");
         assert_eq!(s.record.outcome, autopark::sim::Outcome::Parked);
-        // The solution ends where the car stopped, in the case's coordinates.
-        let last = s.solution_rows().last().copied().expect("rows");
+        // The driven steering never exceeds the TPCAP limit of 0.75 rad.
+        assert!(s.track.steps().all(|st| st.phi_rad.abs() <= 0.75 + 1e-12));
+        // Solution rows: strictly increasing time on the 0.05 s grid, ending where the
+        // car stopped, in the case's coordinates.
+        let rows = s.solution_rows();
+        assert!(rows.windows(2).all(|w| w[1][0] > w[0][0]));
+        assert!(rows.windows(2).all(|w| ((w[1][0] - w[0][0]) / 0.05
+            - ((w[1][0] - w[0][0]) / 0.05).round())
+        .abs()
+            < 1e-6));
+        let last = rows.last().copied().expect("rows");
         assert!((last[1] - fin_case.x).abs() < 1e-9 && (last[2] - fin_case.y).abs() < 1e-9);
         println!(
             "Case{n}: plan {:.2} m, {} gear runs, {} expansions, {:.1} ms; final {:.4} m {:.3} deg",
