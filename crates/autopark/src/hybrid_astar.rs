@@ -37,7 +37,7 @@ use crate::vehicle::{advance_arc, Pose, Vehicle};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 use std::cmp::Ordering;
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::{BinaryHeap, HashMap, HashSet};
 use std::f64::consts::TAU;
 use std::time::Instant;
 use thiserror::Error;
@@ -661,7 +661,7 @@ pub fn plan(
         slack: slack_of(start).slack_m,
     }];
     let mut best: HashMap<Key, f64> = HashMap::new();
-    let mut closed: HashMap<Key, ()> = HashMap::new();
+    let mut closed: HashSet<Key> = HashSet::new();
     let mut open = BinaryHeap::new();
     let mut seq = 0u64;
     open.push(QItem {
@@ -679,7 +679,7 @@ pub fn plan(
             continue;
         };
         let key = key_of(node.pose);
-        if closed.insert(key, ()).is_some() {
+        if !closed.insert(key) {
             continue;
         }
         if stats.expansions >= opts.max_expansions {
@@ -737,7 +737,7 @@ pub fn plan(
                 let end = advance_arc(node.pose, ds, k * ds);
                 let end = Pose::new(end.x, end.y, wrap_pi(end.theta));
                 let ckey = key_of(end);
-                if closed.contains_key(&ckey) {
+                if closed.contains(&ckey) {
                     continue;
                 }
                 let gd = grid.dist_at(end.position());

@@ -317,9 +317,10 @@ pub fn read(path: &std::path::Path) -> Result<TpcapCase, TpcapError> {
     parse(&file, &text)
 }
 
-/// An obstacle that [`Polygon::new`] refused (all vertices on one line, or fewer than
-/// three distinct ones) and that was kept as a thin rectangle instead: a degenerate
-/// outline still marks ground the car must not cross.
+/// An obstacle that [`Polygon::new`] refused (zero signed area, or fewer than three
+/// distinct vertices) and that was replaced rather than dropped, since a degenerate
+/// outline still marks ground the car must not cross: by its convex hull when that has
+/// an area (a self-crossing outline), else by a thin rectangle (collinear points).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Thickened {
     /// 0-based obstacle index in the file.
@@ -418,7 +419,7 @@ impl TpcapCase {
                         index,
                         reason: e.to_string(),
                     });
-                    match thicken(&pts) {
+                    match convex_hull(&pts).or_else(|| thicken(&pts)) {
                         Some(p) => p,
                         None => continue,
                     }
@@ -443,6 +444,44 @@ impl TpcapCase {
             thickened,
         })
     }
+}
+
+/// The convex hull of the points, when it has an area: what replaces an outline whose
+/// signed area vanishes although its points are not collinear (a self-crossing "bow
+/// tie"). The hull covers every point of the outline, so nothing the outline marks is
+/// lost.
+fn convex_hull(pts: &[DVec2]) -> Option<Polygon> {
+    let mut v: Vec<DVec2> = pts.to_vec();
+    v.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    v.dedup();
+    if v.len() < 3 {
+        return None;
+    }
+    let cross = |o: DVec2, a: DVec2, b: DVec2| (a - o).perp_dot(b - o);
+    let mut hull: Vec<DVec2> = Vec::with_capacity(2 * v.len());
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &DVec2>> = if pass == 0 {
+            Box::new(v.iter())
+        } else {
+            Box::new(v.iter().rev())
+        };
+        for &p in iter {
+            while hull.len() >= start + 2 {
+                let (Some(&a), Some(&b)) = (hull.get(hull.len() - 2), hull.last()) else {
+                    break;
+                };
+                if cross(a, b, p) <= 0.0 {
+                    hull.pop();
+                } else {
+                    break;
+                }
+            }
+            hull.push(p);
+        }
+        hull.pop();
+    }
+    Polygon::new(hull).ok()
 }
 
 /// A rectangle [`THICKENED_WIDTH_M`] wide around the extent of collinear (or
@@ -847,6 +886,17 @@ mod tests {
                 ..
             }
         ));
+    }
+
+    #[test]
+    fn a_bow_tie_with_zero_area_becomes_its_hull() {
+        // (0,0) (2,2) (2,0) (0,2): two triangles of opposite winding, signed area 0.
+        let c = parse("t.csv", "10,10,0, 10,10,0, 1, 4, 0,0, 2,2, 2,0, 0,2").expect("valid");
+        let l = c.local(&tpcap_vehicle(), 1.0).expect("local");
+        assert_eq!(l.thickened.len(), 1);
+        let p = &l.world.obstacles[0].polygon;
+        assert!((p.area() - 4.0).abs() < 1e-12);
+        assert_eq!(p.vertices().len(), 4);
     }
 
     #[test]
