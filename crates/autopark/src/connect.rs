@@ -7,8 +7,9 @@ use crate::quintic::Quintic;
 use crate::vehicle::Pose;
 use serde::{Deserialize, Serialize};
 
-/// Sample spacing of joined paths, metres.
-pub const SPACING_M: f64 = 0.05;
+/// Sample spacing of joined paths, metres. The swept test is exact on the sampled
+/// polyline, which departs from the curve by at most kappa ds^2 / 8 (0.45 mm here).
+pub const SPACING_M: f64 = 0.1;
 
 /// Why two poses cannot be joined this way.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -12,7 +12,7 @@
 //! maxima over the current population, by [`genetic::NormalisedCost`].
 
 use crate::connect::{join, join_from_any};
-use crate::geometry::{check_path, Margins, World};
+use crate::geometry::{check_path, Margins, Polygon, World};
 use crate::path::Path;
 use crate::regions::{world_for_space, Grid, Manoeuvre};
 use crate::scenario::{Family, Scenario};
@@ -173,6 +173,9 @@ pub struct SpaceCache {
     pub space: String,
     /// Ready-for-parking start poses (world) and the manoeuvre from each.
     pub entries: Vec<(Pose, Path)>,
+    /// Outlines of the obstacles the manoeuvres were checked against; a world with any
+    /// other obstacle makes the optimiser check them again.
+    pub checked_against: Vec<Polygon>,
 }
 
 impl SpaceCache {
@@ -197,6 +200,7 @@ impl SpaceCache {
         SpaceCache {
             space: space.id.clone(),
             entries,
+            checked_against: world.obstacles.iter().map(|o| o.polygon.clone()).collect(),
         }
     }
 }
@@ -207,6 +211,9 @@ pub struct Optimiser<'a> {
     margins: Margins,
     world: &'a World,
     caches: &'a [SpaceCache],
+    /// Per cache: whether the world holds an obstacle its manoeuvres were not checked
+    /// against (then decoding checks the manoeuvre too, not only the approach).
+    recheck: Vec<bool>,
 }
 
 impl<'a> Optimiser<'a> {
@@ -217,11 +224,24 @@ impl<'a> Optimiser<'a> {
         world: &'a World,
         caches: &'a [SpaceCache],
     ) -> Self {
+        let recheck = caches
+            .iter()
+            .map(|c| {
+                let own = format!("parked car in {}", c.space);
+                world
+                    .obstacles
+                    .iter()
+                    .filter(|o| o.name != own)
+                    .any(|o| !c.checked_against.contains(&o.polygon))
+                    || world.boundary.is_none()
+            })
+            .collect();
         Optimiser {
             vehicle: *vehicle,
             margins: *margins,
             world,
             caches,
+            recheck,
         }
     }
 
@@ -264,7 +284,12 @@ impl<'a> Optimiser<'a> {
                 space: String::new(),
             });
         };
-        let cache = self.caches.iter().find(|c| c.space == route.space);
+        let cache_index = self
+            .caches
+            .iter()
+            .position(|c| c.space == route.space)
+            .unwrap_or(usize::MAX);
+        let cache = self.caches.get(cache_index);
         let Some(cache) = cache.filter(|c| !c.entries.is_empty()) else {
             return Err(Infeasible::NoReadyRegion {
                 space: route.space.clone(),
@@ -299,10 +324,18 @@ impl<'a> Optimiser<'a> {
             segments.extend(segs);
         }
         let mut path = Path::new(segments);
+        let approach_segments = path.segments.len();
         path.extend(manoeuvre.clone());
-        // The whole path against the world as it stands now (an obstacle may have
-        // appeared since the manoeuvre was cached).
-        if let Err(c) = check_path(&self.vehicle, self.world, &self.margins, &path) {
+        // The approach against the world as it stands now; the cached manoeuvre too when
+        // an obstacle appeared since it was checked.
+        let to_check = if self.recheck.get(cache_index).copied().unwrap_or(true) {
+            path.clone()
+        } else {
+            Path {
+                segments: path.segments[..approach_segments].to_vec(),
+            }
+        };
+        if let Err(c) = check_path(&self.vehicle, self.world, &self.margins, &to_check) {
             return Err(Infeasible::Collision {
                 segment: c.segment,
                 at: [c.pose.x, c.pose.y],
@@ -353,12 +386,23 @@ impl<'a> Optimiser<'a> {
                 .unwrap_or_default()
         };
         type Raw = Result<(usize, Objectives), Infeasible>;
+        let memo: std::sync::Mutex<std::collections::HashMap<Vec<bool>, Raw>> = Default::default();
         let out = ga
             .run_scored(
                 |g: &Vec<bool>, _ctx| -> Raw {
+                    // Decoding is a pure function of the genome: a converging population
+                    // repeats genomes, so each is decoded once per plan.
+                    if let Some(hit) = memo.lock().ok().and_then(|m| m.get(g).cloned()) {
+                        return hit;
+                    }
                     let values = decode_values(g);
-                    self.decode(start, routes, &values)
-                        .map(|(i, p)| (i, self.objectives(&p)))
+                    let raw = self
+                        .decode(start, routes, &values)
+                        .map(|(i, p)| (i, self.objectives(&p)));
+                    if let Ok(mut m) = memo.lock() {
+                        m.insert(g.clone(), raw.clone());
+                    }
+                    raw
                 },
                 |raws: &[Raw]| {
                     let obj: Vec<Option<[f64; 3]>> = raws

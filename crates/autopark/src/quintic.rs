@@ -81,7 +81,24 @@ impl Quintic {
         best.max(f(0.5 * (a + b)))
     }
     /// Eq. 8's test: curvature within `kappa_max` everywhere.
+    ///
+    /// Decided from the scaled table of [`ratio_table`] when the answer is clear by more
+    /// than 0.1 %, else by the exact maximum (the answer is the exact one either way: the
+    /// table's log-log interpolation is far better than 0.1 %).
     pub fn is_feasible(&self, kappa_max: f64) -> bool {
+        let y = self.y_e.abs();
+        if y < 1e-12 {
+            return true;
+        }
+        if let Some(h) = interpolated_ratio_curvature(self.x_e.abs() / y) {
+            let k = h / y;
+            if k < kappa_max * (1.0 - 1e-3) {
+                return true;
+            }
+            if k > kappa_max * (1.0 + 1e-3) {
+                return false;
+            }
+        }
         self.max_abs_kappa() <= kappa_max
     }
     /// Gear the car drives this quintic in.
@@ -149,22 +166,106 @@ impl Quintic {
     /// Shortest |x_e| for a lateral offset `y_e` so that the curvature stays within
     /// `kappa_max` (bisection on the exact maximum curvature).
     pub fn min_length_for_offset(y_e: f64, kappa_max: f64) -> f64 {
-        if y_e.abs() < 1e-12 {
+        if y_e.abs() < 1e-12 || !(kappa_max.is_finite() && kappa_max > 0.0) {
             return 0.0;
         }
-        // Small-slope estimate as a bracket start, then bisection.
-        let mut lo = 1e-3;
-        let mut hi = (PEAK_Y2_FACTOR * y_e.abs() / kappa_max).sqrt() * 2.0 + 1.0;
+        // Scaling x_e and y_e together by s scales the curvature by 1/s, so
+        // max|kappa|(x_e, y_e) = H(|x_e| / |y_e|) / |y_e| with H(r) = max|kappa|(r, 1), which
+        // falls with r. The shortest length is |y_e| r* with H(r*) = kappa_max |y_e|: a
+        // table of H on a log grid brackets r*, regula falsi on the exact curvature
+        // finishes it, and the returned length is always feasible.
+        let y = y_e.abs();
+        let target = kappa_max * y;
+        let h = |r: f64| (Quintic { x_e: r, y_e: 1.0 }).max_abs_kappa();
+        let table = ratio_table();
+        // First grid point whose H is within the target (feasible side).
+        let i = table.partition_point(|&(_, hr)| hr > target);
+        let (mut lo, mut g_lo, mut hi, mut g_hi) =
+            match (i.checked_sub(1).and_then(|j| table.get(j)), table.get(i)) {
+                (Some(&(r0, h0)), Some(&(r1, h1))) => {
+                    // Log-log inverse interpolation, then a bracket 0.1 % either side of
+                    // it when the exact curvature confirms it (almost always).
+                    let u = (target.ln() - h0.ln()) / (h1.ln() - h0.ln());
+                    let r = (r0.ln() + u * (r1.ln() - r0.ln())).exp();
+                    let (a, b) = (r * (1.0 - 1e-3), r * (1.0 + 1e-3));
+                    let (ga, gb) = (h(a) - target, h(b) - target);
+                    if ga > 0.0 && gb <= 0.0 {
+                        (a, ga, b, gb)
+                    } else {
+                        (r0, h0 - target, r1, h1 - target)
+                    }
+                }
+                // Outside the table: widen a bracket by doubling.
+                _ => {
+                    let mut hi = table.last().map_or(1.0, |t| t.0).max(1.0);
+                    if i == 0 {
+                        hi = table.first().map_or(1.0, |t| t.0);
+                        let mut lo = hi * 0.5;
+                        while h(lo) <= target && lo > 1e-9 {
+                            hi = lo;
+                            lo *= 0.5;
+                        }
+                        (lo, h(lo) - target, hi, h(hi) - target)
+                    } else {
+                        while h(hi) > target {
+                            hi *= 2.0;
+                        }
+                        (hi * 0.5, h(hi * 0.5) - target, hi, h(hi) - target)
+                    }
+                }
+            };
+        let mut side = 0i8;
         for _ in 0..60 {
-            let mid = 0.5 * (lo + hi);
-            if (Quintic { x_e: mid, y_e }).is_feasible(kappa_max) {
-                hi = mid;
+            if hi - lo < 1e-7 * hi {
+                break;
+            }
+            let r = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
+            let r = if r > lo && r < hi { r } else { 0.5 * (lo + hi) };
+            let g = h(r) - target;
+            if g > 0.0 {
+                lo = r;
+                g_lo = g;
+                if side == -1 {
+                    g_hi *= 0.5;
+                }
+                side = -1;
             } else {
-                lo = mid;
+                hi = r;
+                g_hi = g;
+                if side == 1 {
+                    g_lo *= 0.5;
+                }
+                side = 1;
             }
         }
-        hi
+        // A hair longer, so that the unscaled curve passes the exact test as well.
+        y * hi * (1.0 + 1e-9)
     }
+}
+
+/// H(r) by log-log interpolation in [`ratio_table`], or `None` outside it.
+fn interpolated_ratio_curvature(r: f64) -> Option<f64> {
+    let t = ratio_table();
+    let i = t.partition_point(|&(ri, _)| ri < r);
+    let (&(r0, h0), &(r1, h1)) = (t.get(i.checked_sub(1)?)?, t.get(i)?);
+    let u = (r.ln() - r0.ln()) / (r1.ln() - r0.ln());
+    Some((h0.ln() + u * (h1.ln() - h0.ln())).exp())
+}
+
+/// H(r) = max|kappa| of the quintic with y_e = 1 and x_e = r, on a log grid of r from 0.05
+/// to 2000 (computed once).
+fn ratio_table() -> &'static [(f64, f64)] {
+    static TABLE: std::sync::OnceLock<Vec<(f64, f64)>> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        let n = 600;
+        let (a, b) = (0.05f64.ln(), 2000f64.ln());
+        (0..=n)
+            .map(|i| {
+                let r = (a + (b - a) * i as f64 / n as f64).exp();
+                (r, (Quintic { x_e: r, y_e: 1.0 }).max_abs_kappa())
+            })
+            .collect()
+    })
 }
 
 #[cfg(test)]
@@ -232,6 +333,39 @@ mod tests {
         assert_abs_diff_eq!(end.theta, 0.5, epsilon = 1e-9);
         let s0 = seg.start().unwrap();
         assert_abs_diff_eq!(s0.x, start.x, epsilon = 1e-9);
+    }
+
+    #[test]
+    fn min_length_is_tight_over_offsets_and_curvatures() {
+        for k in [0.05, 1.0 / 2.755, 2.0] {
+            for y in [-7.0, -0.3, 0.01, 0.4, 2.5, 12.0, 60.0] {
+                let x = Quintic::min_length_for_offset(y, k);
+                assert!(
+                    (Quintic { x_e: x, y_e: y }).is_feasible(k),
+                    "k {k} y {y} x {x}"
+                );
+                assert!(
+                    !(Quintic {
+                        x_e: x * 0.9999,
+                        y_e: y
+                    })
+                    .is_feasible(k),
+                    "k {k} y {y} x {x}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn table_decisions_equal_exact_decisions() {
+        let k = 1.0 / 2.755;
+        for i in 0..400 {
+            let x = 0.2 + 0.07 * i as f64;
+            for y in [-4.0, -1.0, 0.05, 0.6, 2.0, 3.3] {
+                let q = Quintic { x_e: x, y_e: y };
+                assert_eq!(q.is_feasible(k), q.max_abs_kappa() <= k, "x {x} y {y}");
+            }
+        }
     }
 
     #[test]
