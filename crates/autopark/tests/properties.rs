@@ -194,3 +194,43 @@ fn optimiser_plan_equal_on_one_and_two_threads() {
     let one = one.expect("paper-lot plans from its start");
     assert_eq!(Ok(one), two);
 }
+
+/// A batch's rows depend on (seed, run index) only: the same on one and on two threads,
+/// with every kind of variation on (the event runs are driven twice).
+#[test]
+fn batch_rows_equal_on_one_and_two_threads() {
+    use autopark::batch::{run_batch, BatchConfig, CacheStrategy};
+    use autopark::controller::TwoStageController;
+    use autopark::drive::Noise;
+    let cfg = BatchConfig {
+        runs: 2,
+        seed: 21,
+        noise: Noise {
+            pose_m: 0.01,
+            ..Noise::default()
+        },
+        random_start: true,
+        random_occupancy: Some(0.5),
+        events_rate: 1.0,
+        cache: CacheStrategy::default(),
+        time_limit_s: None,
+    };
+    let ctrl = TwoStageController::paper_unoptimised();
+    let go = || {
+        run_batch(lot(), &cfg, &ctrl, &|| ())
+            .expect("valid config")
+            .0
+    };
+    let one = on_threads(1, go);
+    let two = on_threads(2, go);
+    assert_eq!(one.len(), 2);
+    // Planning time is wall time; everything else must match. NaN != NaN: compare the
+    // rows as JSON text (NaN serialises as null).
+    let text = |rows: &Vec<autopark::batch::BatchRow>| {
+        let mut rows = rows.clone();
+        rows.iter_mut().for_each(|r| r.plan_ms = 0.0);
+        serde_json::to_string(&rows).expect("json")
+    };
+    assert_eq!(text(&one), text(&two));
+    assert!(one.iter().all(|r| r.collisions == 0), "{one:?}");
+}
