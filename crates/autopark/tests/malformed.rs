@@ -291,3 +291,25 @@ fn known_gaps_are_refused() {
             .map_err(|e| e.to_string())
     });
 }
+
+/// Crashes found by fuzzing (scripts/fuzz.sh), reported to the lead: the FLL and FCL rule
+/// parser (`fuzzy::rule`) recurses once per `(` and per `not`, so a rule nested 100000
+/// deep overflows the stack and kills the process (SIGSEGV) instead of returning an
+/// error. Ignored because a stack overflow aborts the whole test binary; un-ignore once
+/// the parser limits its depth.
+#[test]
+#[ignore = "known crash: stack overflow in the fuzzy rule parser on deep nesting"]
+fn known_crashes_are_errors() {
+    let got = run_all("known-crashes/fll", &|p: &Path| {
+        fuzzy::fll::from_fll(&text(p))
+            .map(|_| ())
+            .map_err(|e| e.to_string())
+    });
+    assert!(got.values().all(|m| m.contains("line ")), "{got:?}");
+    let got = run_all("known-crashes/fcl", &|p: &Path| {
+        fuzzy::fcl::from_fcl(&text(p))
+            .map(|_| ())
+            .map_err(|e| e.to_string())
+    });
+    assert!(got.values().all(|m| m.contains("line ")), "{got:?}");
+}
