@@ -11,6 +11,7 @@
 pub mod angle;
 pub mod arcs;
 pub mod batch;
+pub mod bays;
 pub mod connect;
 pub mod controller;
 pub mod drive;

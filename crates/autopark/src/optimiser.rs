@@ -191,7 +191,10 @@ impl SpaceCache {
             for x in grid.xs() {
                 if let Ok(path) = m.try_from(DVec2::new(x, y)) {
                     entries.push((
-                        space.local_to_world(&scenario.vehicle, Pose::new(x, y, 0.0)),
+                        space.local_to_world(
+                            &scenario.vehicle,
+                            Pose::new(x, y, space.approach_heading_local()),
+                        ),
                         path,
                     ));
                 }

@@ -12,7 +12,7 @@ use crate::geometry::{Margins, ObstacleKind, OrientedRect, World};
 use crate::path::Path;
 use crate::quintic::Quintic;
 use crate::scenario::{Family, Scenario};
-use crate::space::Space;
+use crate::space::{Space, SpaceKind};
 use crate::vehicle::{Pose, Vehicle};
 use glam::DVec2;
 use rayon::prelude::*;
@@ -151,7 +151,10 @@ impl<'a> Manoeuvre<'a> {
         family: Family,
     ) -> Self {
         let arcs = match family {
-            Family::Arcs => Some(ArcsPlanner::new(vehicle, world, margins, space)),
+            Family::Arcs if space.kind == SpaceKind::Parallel => {
+                Some(ArcsPlanner::new(vehicle, world, margins, space))
+            }
+            Family::Arcs => None,
             Family::Quintic => None,
         };
         Manoeuvre {
@@ -172,9 +175,27 @@ impl<'a> Manoeuvre<'a> {
     /// The manoeuvre from a start in the design frame (heading along the space), or the
     /// region that says why not.
     pub fn try_from(&self, local: DVec2) -> Result<Path, Region> {
+        let heading = self.space.approach_heading_local();
         let start = self
             .space
-            .local_to_world(&self.vehicle, Pose::new(local.x, local.y, 0.0));
+            .local_to_world(&self.vehicle, Pose::new(local.x, local.y, heading));
+        if self.space.kind != SpaceKind::Parallel {
+            // Bays have their own family whatever the one asked for (the quintic and the
+            // arcs are parallel-parking families).
+            return match crate::bays::plan(
+                &self.vehicle,
+                &self.margins,
+                self.world,
+                self.space,
+                Pose::new(local.x, local.y, heading),
+            ) {
+                Ok(_) if self.too_close(start) => Err(Region::TooClose),
+                Ok(p) => Ok(p),
+                Err(ArcsFailure::Curvature) => Err(Region::Curvature),
+                Err(ArcsFailure::Collision) if self.too_close(start) => Err(Region::TooClose),
+                Err(ArcsFailure::Collision) => Err(Region::Collision),
+            };
+        }
         match self.family {
             Family::Quintic => {
                 if local.x <= 1e-3 {
@@ -249,7 +270,10 @@ pub fn region_map(scenario: &Scenario, space: &Space, family: Family, grid: &Gri
             let m = &m;
             xs.iter().map(move |&x| {
                 let local = DVec2::new(x, y);
-                let w = space.local_to_world(&scenario.vehicle, Pose::new(x, y, 0.0));
+                let w = space.local_to_world(
+                    &scenario.vehicle,
+                    Pose::new(x, y, space.approach_heading_local()),
+                );
                 Cell {
                     world: w.position(),
                     local,

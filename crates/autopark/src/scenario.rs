@@ -170,6 +170,10 @@ pub struct SpaceFile {
     /// Whether a car stands in it at the start.
     #[serde(default)]
     pub occupied: bool,
+    /// For an angled bay, the angle between its axis and the aisle, degrees (default 60);
+    /// a perpendicular bay is 90.
+    #[serde(default)]
+    pub angle_deg: Option<f64>,
 }
 
 fn default_len() -> f64 {
@@ -531,7 +535,28 @@ impl Scenario {
                 aisle_side: sf.aisle_side,
                 occupied: sf.occupied,
                 goal_offset_m: 0.0,
+                bay_angle_rad: match sf.kind {
+                    SpaceKind::Parallel => 0.0,
+                    SpaceKind::Perpendicular => std::f64::consts::FRAC_PI_2,
+                    SpaceKind::Angled => sf.angle_deg.unwrap_or(60.0).to_radians(),
+                },
             };
+            if let Some(a) = sf.angle_deg {
+                if sf.kind != SpaceKind::Angled {
+                    return Err(bad(
+                        f("angle_deg"),
+                        a.to_string(),
+                        "is only for angled bays",
+                    ));
+                }
+                if !(a.is_finite() && (15.0..=89.0).contains(&a)) {
+                    return Err(bad(
+                        f("angle_deg"),
+                        a.to_string(),
+                        "must lie in [15, 89] degrees",
+                    ));
+                }
+            }
             let mut space = space;
             if space.kind == SpaceKind::Parallel {
                 space.goal_offset_m =
@@ -544,14 +569,14 @@ impl Scenario {
                     &format!("the space must lie inside the drivable area; its corner ({:.3}, {:.3}) does not", c.x, c.y),
                 ));
             }
-            if sf.kind == SpaceKind::Parallel && sf.width_m < vehicle.width {
+            if sf.width_m < vehicle.width {
                 return Err(bad(
                     f("width_m"),
                     sf.width_m.to_string(),
                     &format!("must hold the car's width {}", vehicle.width),
                 ));
             }
-            if sf.length_m < vehicle.length && sf.kind == SpaceKind::Parallel {
+            if sf.length_m < vehicle.length {
                 return Err(bad(
                     f("length_m"),
                     sf.length_m.to_string(),

@@ -57,6 +57,10 @@ pub struct Space {
     /// and no turning motion could reach the goal (the rear corner dips as the car turns).
     #[serde(default)]
     pub goal_offset_m: f64,
+    /// For a bay (perpendicular or angled), the angle between the bay's axis and the
+    /// aisle's direction, radians: 90 deg for a perpendicular bay. Zero for parallel spaces.
+    #[serde(default)]
+    pub bay_angle_rad: f64,
 }
 
 impl Space {
@@ -67,6 +71,19 @@ impl Space {
         let side = u.perp() * self.mirror_sign();
         let p = self.center - u * offset + side * self.goal_offset_m;
         Pose::new(p.x, p.y, self.heading_rad)
+    }
+    /// Heading of a car in the aisle about to start this space's manoeuvre, in the space's
+    /// design frame: 0 for a parallel space (along it), the bay angle for a bay.
+    pub fn approach_heading_local(&self) -> f64 {
+        match self.kind {
+            SpaceKind::Parallel => 0.0,
+            SpaceKind::Perpendicular | SpaceKind::Angled => self.bay_angle_rad,
+        }
+    }
+    /// The same heading in the world.
+    pub fn approach_heading_world(&self, vehicle: &Vehicle) -> f64 {
+        self.local_to_world(vehicle, Pose::new(0.0, 0.0, self.approach_heading_local()))
+            .theta
     }
     /// The goal offset that keeps `clearance_m` between the car's side and the space's far
     /// (kerb) edge, never moving the car out of the space, never below centred.

@@ -96,13 +96,15 @@ fn routes_exist_to_every_free_space_and_fire_in_the_engine() {
     // (parking consumes the Free token, so nothing follows).
     assert_eq!(set.markings, 13 + 4 + 4);
     assert_eq!(set.from, "C3_1");
-    // Nearest first: S5 is one lateral shift up-right away, then park.
+    // Nearest first: S5 is a lateral shift up-right and a straight forward move away,
+    // then park. (Its region 1 lies east of S5's own 6.5 m: the arcs manoeuvre does not
+    // back out of the space's west end, so the car must pass the space first.)
     assert_eq!(set.spaces[0].space, "S5");
-    assert_eq!(set.spaces[0].shortest_len, 2);
+    assert_eq!(set.spaces[0].shortest_len, 3);
     let best = set.best().unwrap();
-    assert_eq!(best.transitions, ["T4_C3_1_RFP_S5", "park_S5"]);
-    assert_eq!(best.places, ["C3_1", "RFP_S5", "PG_S5"]);
-    // A forward lateral shift, then park in reverse: two runs of one gear.
+    assert_eq!(best.transitions, ["T4_C3_1_C2_2", "T5_C2_2_RFP_S5", "park_S5"]);
+    assert_eq!(best.places, ["C3_1", "C2_2", "RFP_S5", "PG_S5"]);
+    // Two forward moves, then park in reverse: two runs of one gear.
     assert_eq!(best.gear_changes, 2);
     // Routes are sorted by length and each one fires, in the engine, from the kernel's
     // marking to a marking with the car parked in its space and that space's Free gone.
@@ -193,10 +195,9 @@ fn bounds_are_reported_when_they_cut() {
         ..RouteLimits::default()
     });
     let set = k.routes().unwrap();
-    // S5: a single shortest route exists (T4 then park), so a cap of one candidate still
-    // lets the enumeration run at the shortest length.
+    // S5: a cap of one candidate still lets the enumeration run at the shortest length.
     let s5 = set.for_space("S5").unwrap();
-    assert_eq!((s5.routes.len(), s5.max_len), (1, 2));
+    assert_eq!((s5.routes.len(), s5.max_len), (1, 3));
     assert!(s5.cut_by_enumeration);
     // Every space still has its shortest route.
     assert!(set

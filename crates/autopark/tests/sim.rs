@@ -86,3 +86,35 @@ fn paper_lot_parks() {
     assert_eq!(r.outcome, Outcome::Parked);
     assert_eq!(r.collisions, 0);
 }
+
+#[test]
+fn mixed_lot_bays_have_ready_regions_and_movie3_crosses_space_types() {
+    use autopark::regions::{region_map, Grid};
+    use autopark::scenario::Family;
+    use autopark::space::SpaceKind;
+    let sc = load("mixed-lot.toml");
+    let grid = Grid {
+        step_m: 0.5,
+        ..Grid::default()
+    };
+    for id in ["B1", "A1"] {
+        let c = region_map(&sc, sc.space(id).unwrap(), Family::Arcs, &grid).counts();
+        assert!(c[1] > 0, "{id}: {c:?}");
+    }
+    let r = run("mixed-lot.toml");
+    assert_eq!(r.outcome, Outcome::Parked, "{}", r.reason);
+    check_no_contact(&r);
+    let r = run("mixed-movie3-bay-taken.toml");
+    assert_eq!(r.outcome, Outcome::Parked, "{}", r.reason);
+    assert_eq!(r.replans, 1);
+    check_no_contact(&r);
+    let kind = |id: &str| sc.space(id).unwrap().kind;
+    assert_eq!(kind(&r.plans[0].space), SpaceKind::Perpendicular);
+    let last = r.space.clone().unwrap();
+    assert_ne!(
+        kind(&last),
+        SpaceKind::Perpendicular,
+        "re-planned to {last}"
+    );
+    assert!(r.final_error_m <= 0.1 && r.final_error_deg <= 2.0);
+}

@@ -15,7 +15,6 @@ use crate::geometry::swept::CONTACT_TOLERANCE_M;
 use crate::geometry::{OrientedRect, World};
 use crate::quintic::Quintic;
 use crate::scenario::Scenario;
-use crate::space::SpaceKind;
 use crate::vehicle::{Pose, Vehicle};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
@@ -112,12 +111,10 @@ impl AisleGrid {
     pub fn new(scenario: &Scenario, world: &World) -> Result<AisleGrid, AisleError> {
         let vehicle = &scenario.vehicle;
         let first = scenario.spaces.first().ok_or(AisleError::NoSpaces)?;
-        let alpha = match first.kind {
-            SpaceKind::Parallel => first.heading_rad,
-            SpaceKind::Perpendicular | SpaceKind::Angled => {
-                first.heading_rad + std::f64::consts::FRAC_PI_2
-            }
-        };
+        // Along the aisle: the heading a car has when it starts the first space's
+        // manoeuvre (the space's own heading for a parallel space, turned by the bay
+        // angle for a bay).
+        let alpha = first.approach_heading_world(vehicle);
         let axis = Pose::new(0.0, 0.0, wrap_pi(alpha));
         let to_aisle = |p: DVec2| Pose::new(p.x, p.y, 0.0).to_local(&axis).position();
         let mut u_min = f64::INFINITY;

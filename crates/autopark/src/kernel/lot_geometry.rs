@@ -364,10 +364,11 @@ impl LotGeometry {
                     goal,
                     skipped: None,
                 };
-                if wrap_pi(space.heading_rad - grid.frame.theta).abs() > 1e-6 {
+                let approach = space.approach_heading_world(&scenario.vehicle);
+                if wrap_pi(approach - grid.frame.theta).abs() > 1e-6 {
                     info.skipped = Some(format!(
-                        "space heading {:.1} deg is not the aisle's {:.1} deg: the car in the aisle cannot start its manoeuvre",
-                        space.heading_rad.to_degrees(),
+                        "space's approach heading {:.1} deg is not the aisle's {:.1} deg: the car in the aisle cannot start its manoeuvre",
+                        approach.to_degrees(),
                         grid.frame.theta.to_degrees()
                     ));
                     return (info, Vec::new(), park);
