@@ -102,7 +102,10 @@ fn routes_exist_to_every_free_space_and_fire_in_the_engine() {
     assert_eq!(set.spaces[0].space, "S5");
     assert_eq!(set.spaces[0].shortest_len, 3);
     let best = set.best().unwrap();
-    assert_eq!(best.transitions, ["T4_C3_1_C2_2", "T5_C2_2_RFP_S5", "park_S5"]);
+    assert_eq!(
+        best.transitions,
+        ["T4_C3_1_C2_2", "T5_C2_2_RFP_S5", "park_S5"]
+    );
     assert_eq!(best.places, ["C3_1", "C2_2", "RFP_S5", "PG_S5"]);
     // Two forward moves, then park in reverse: two runs of one gear.
     assert_eq!(best.gear_changes, 2);
