@@ -127,7 +127,9 @@ impl Quintic {
     /// Samples the path from `(x_e, y_e)` to the origin, at most `spacing_m` apart, placed in
     /// the world by `goal` (the origin's pose in the world).
     pub fn segment(&self, goal: &Pose, spacing_m: f64) -> Segment {
-        let approx_len = self.length_m();
+        // x_e + y_e bounds the arc length (the curve is monotone in both): enough samples
+        // without integrating the length first.
+        let approx_len = self.x_e.abs() + self.y_e.abs();
         let n = ((approx_len / spacing_m.max(1e-3)).ceil() as usize).max(2);
         let samples = (0..=n).map(|i| {
             let x = self.x_e * (1.0 - i as f64 / n as f64);
@@ -140,7 +142,9 @@ impl Quintic {
     /// Like [`Self::segment`] for a space whose aisle is on its right: the path is
     /// designed in the mirrored frame (y -> -y) and mapped to the world.
     pub fn segment_mirrored(&self, goal: &Pose, spacing_m: f64) -> Segment {
-        let approx_len = self.length_m();
+        // x_e + y_e bounds the arc length (the curve is monotone in both): enough samples
+        // without integrating the length first.
+        let approx_len = self.x_e.abs() + self.y_e.abs();
         let n = ((approx_len / spacing_m.max(1e-3)).ceil() as usize).max(2);
         let samples = (0..=n).map(|i| {
             let x = self.x_e * (1.0 - i as f64 / n as f64);
@@ -187,6 +191,12 @@ impl Quintic {
                     // it when the exact curvature confirms it (almost always).
                     let u = (target.ln() - h0.ln()) / (h1.ln() - h0.ln());
                     let r = (r0.ln() + u * (r1.ln() - r0.ln())).exp();
+                    // The interpolation is good to far better than 0.05 %: 0.05 % longer
+                    // is feasible in practice, and one exact test confirms it.
+                    let quick = r * (1.0 + 5e-4);
+                    if h(quick) <= target {
+                        return y * quick;
+                    }
                     let (a, b) = (r * (1.0 - 1e-3), r * (1.0 + 1e-3));
                     let (ga, gb) = (h(a) - target, h(b) - target);
                     if ga > 0.0 && gb <= 0.0 {
@@ -344,9 +354,10 @@ mod tests {
                     (Quintic { x_e: x, y_e: y }).is_feasible(k),
                     "k {k} y {y} x {x}"
                 );
+                // Tight to 0.1 %.
                 assert!(
                     !(Quintic {
-                        x_e: x * 0.9999,
+                        x_e: x * 0.999,
                         y_e: y
                     })
                     .is_feasible(k),

@@ -71,3 +71,39 @@ fn swept_test_respects_margins_and_passes_clear_paths() {
     assert!((slack - 0.1).abs() < 1e-9);
     assert!(check_path(&car, &world, &Margins::uniform(0.3), &path).is_err());
 }
+
+#[test]
+fn box_boundary_fast_path_equals_the_general_ring_distance() {
+    let car = Vehicle::camry();
+    let fast = World {
+        boundary: Some(Polygon::rect(DVec2::new(-5.0, -3.0), DVec2::new(25.0, 9.0)).unwrap()),
+        obstacles: vec![],
+    };
+    // The same box with a fifth, collinear vertex takes the general path.
+    let general = World {
+        boundary: Some(
+            Polygon::new(vec![
+                DVec2::new(-5.0, -3.0),
+                DVec2::new(10.0, -3.0),
+                DVec2::new(25.0, -3.0),
+                DVec2::new(25.0, 9.0),
+                DVec2::new(-5.0, 9.0),
+            ])
+            .unwrap(),
+        ),
+        obstacles: vec![],
+    };
+    for i in 0..400 {
+        let t = i as f64;
+        let pose = Pose::new(-6.0 + (t * 0.37) % 33.0, -4.0 + (t * 0.61) % 15.0, t * 0.3);
+        let rect = OrientedRect::footprint(&car, pose);
+        let (a, b) = (
+            fast.slack(&rect, &Margins::default()),
+            general.slack(&rect, &Margins::default()),
+        );
+        assert!(
+            (a.slack_m - b.slack_m).abs() < 1e-9 && (a.distance_m - b.distance_m).abs() < 1e-9,
+            "{pose:?} {a:?} {b:?}"
+        );
+    }
+}

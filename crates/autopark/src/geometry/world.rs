@@ -116,11 +116,20 @@ impl World {
             distance_m: f64::INFINITY,
             obstacle: None,
         };
-        let r = rect.radius();
+        // A lower bound of the distance from the boxes around both shapes: exact enough
+        // to skip most obstacles, and tight for long thin ones (kerbs, walls) where a
+        // bounding circle is useless.
+        let corners = rect.corners();
+        let (mut lo, mut hi) = (corners[0], corners[0]);
+        for c in &corners[1..] {
+            lo = lo.min(*c);
+            hi = hi.max(*c);
+        }
         for (i, ob) in self.obstacles.iter().enumerate() {
             let m = margins.for_kind(ob.kind);
-            let (c, rc) = ob.polygon.bounding_circle();
-            let lower = (c - rect.center).length() - r - rc;
+            let (olo, ohi) = (ob.polygon.aabb_min(), ob.polygon.aabb_max());
+            let gap = (olo - hi).max(lo - ohi).max(glam::DVec2::ZERO);
+            let lower = gap.length();
             if lower - m >= out.slack_m && lower >= out.distance_m {
                 continue;
             }
@@ -132,15 +141,30 @@ impl World {
             }
         }
         if let Some(b) = &self.boundary {
-            let inside = b.contains(rect.center);
-            let mut d = f64::INFINITY;
-            let corners = rect.corners();
-            for (a, bb) in b.edges() {
-                for k in 0..4 {
-                    d = d.min(segment_distance(corners[k], corners[(k + 1) % 4], a, bb));
+            let (blo, bhi) = (b.aabb_min(), b.aabb_max());
+            let box_area = (bhi.x - blo.x) * (bhi.y - blo.y);
+            let gaps = (lo - blo).min(bhi - hi);
+            let d = if b.vertices().len() == 4
+                && (b.area() - box_area).abs() <= 1e-9 * box_area
+                && gaps.min_element() >= 0.0
+            {
+                // An axis-aligned rectangular area holding the footprint's box: the
+                // nearest boundary point is straight out from an extreme corner.
+                gaps.min_element()
+            } else {
+                let inside = b.contains(rect.center);
+                let mut d = f64::INFINITY;
+                for (a, bb) in b.edges() {
+                    for k in 0..4 {
+                        d = d.min(segment_distance(corners[k], corners[(k + 1) % 4], a, bb));
+                    }
                 }
-            }
-            let d = if inside { d } else { 0.0 };
+                if inside {
+                    d
+                } else {
+                    0.0
+                }
+            };
             out.distance_m = out.distance_m.min(d);
             if d - margins.wall_m < out.slack_m {
                 out.slack_m = d - margins.wall_m;
