@@ -19,6 +19,14 @@ pub enum ConnectError {
         /// Heading difference, radians.
         diff_rad: f64,
     },
+    /// The start-slope quintic (a start turned from the goal's heading) needs more
+    /// curvature than allowed.
+    StartSlope {
+        /// Distance along the leg where the limit is first broken, metres.
+        at_m: f64,
+        /// The curvature there, 1/m.
+        kappa: f64,
+    },
     /// The lateral offset needs more curvature than allowed over the distance available.
     Curvature {
         /// Longitudinal distance available, metres.
@@ -34,6 +42,10 @@ impl std::fmt::Display for ConnectError {
             ConnectError::Heading { diff_rad } => {
                 write!(f, "headings differ by {:.1} deg", diff_rad.to_degrees())
             }
+            ConnectError::StartSlope { at_m, kappa } => write!(
+                f,
+                "curvature: leaving the start's heading needs {kappa:.3} 1/m at {at_m:.2} m"
+            ),
             ConnectError::Curvature { available_m, needed_m } => write!(
                 f,
                 "curvature: the lateral shift needs {needed_m:.2} m but only {available_m:.2} m are available"
@@ -85,9 +97,9 @@ pub fn join_from_any(from: Pose, to: Pose, kappa_max: f64) -> Result<Vec<Segment
         let d = dy(x);
         let kappa = d2y(x) / (1.0 + d * d).powf(1.5);
         if kappa.abs() > kappa_max {
-            return Err(ConnectError::Curvature {
-                available_m: xx.abs(),
-                needed_m: f64::NAN,
+            return Err(ConnectError::StartSlope {
+                at_m: (xx - x).abs(),
+                kappa,
             });
         }
         samples.push((Pose::new(x, y(x), d.atan()).to_world(&to), kappa));
