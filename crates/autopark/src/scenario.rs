@@ -440,6 +440,20 @@ impl Scenario {
                 ));
             }
         }
+        if raw.planner.population > 100_000 {
+            return Err(bad(
+                "planner.population".into(),
+                raw.planner.population.to_string(),
+                "must be at most 100000",
+            ));
+        }
+        if raw.planner.generations > 1_000_000 {
+            return Err(bad(
+                "planner.generations".into(),
+                raw.planner.generations.to_string(),
+                "must be at most 1000000",
+            ));
+        }
         if raw.planner.population < 2 {
             return Err(bad(
                 "planner.population".into(),

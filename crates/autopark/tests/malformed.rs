@@ -277,12 +277,10 @@ fn tpcap_files() {
     );
 }
 
-/// Inputs the readers accept today but should refuse (reported to the lead): a
-/// population of 10^12 or u64::MAX generations load and would only fail (out of memory,
-/// or never end) when planning; an empty FLL file loads as an engine with no variables.
-/// Ignored until the readers check these; `cargo test -- --ignored` shows them.
+/// Inputs the readers once accepted (found while building this corpus): a population of
+/// 10^12 or u64::MAX generations, which would only fail when planning (out of memory, or
+/// never ending), and an empty FLL file. The readers refuse them now.
 #[test]
-#[ignore = "known gaps in the readers, see the doc comment"]
 fn known_gaps_are_refused() {
     run_all("known-gaps/scenario", &scenario);
     run_all("known-gaps/fll", &|p: &Path| {
@@ -292,13 +290,11 @@ fn known_gaps_are_refused() {
     });
 }
 
-/// Crashes found by fuzzing (scripts/fuzz.sh), reported to the lead: the FLL and FCL rule
-/// parser (`fuzzy::rule`) recurses once per `(` and per `not`, so a rule nested 100000
-/// deep overflows the stack and kills the process (SIGSEGV) instead of returning an
-/// error. Ignored because a stack overflow aborts the whole test binary; un-ignore once
-/// the parser limits its depth.
+/// Crashes found by fuzzing (scripts/fuzz.sh): the FLL and FCL rule parser recursed once
+/// per `(` and per `not`, so a rule nested 100000 deep overflowed the stack (SIGSEGV).
+/// The parser now refuses nesting deeper than `fuzzy::rule::MAX_RULE_NESTING` with an
+/// error naming the line; this regression test keeps it so.
 #[test]
-#[ignore = "known crash: stack overflow in the fuzzy rule parser on deep nesting"]
 fn known_crashes_are_errors() {
     let got = run_all("known-crashes/fll", &|p: &Path| {
         fuzzy::fll::from_fll(&text(p))

@@ -461,6 +461,13 @@ pub fn from_fll(text: &str) -> Result<Engine> {
         }
     }
     let last = text.lines().count();
+    if outputs.is_empty() {
+        // An empty or comment-only file is not an engine anyone meant to load.
+        return Err(perr(
+            last.max(1),
+            "no OutputVariable: the file defines no engine output".to_string(),
+        ));
+    }
     let e = Engine::new(name, inputs, outputs, blocks).map_err(|e| perr(last, e.to_string()))?;
     Ok(e.with_description(description))
 }

@@ -114,6 +114,7 @@ impl Rule {
             pos: 0,
             inputs,
             outputs,
+            depth: 0,
         };
         p.rule().map_err(|reason| FuzzyError::InvalidRule {
             rule: text.trim().to_string(),
@@ -242,11 +243,17 @@ fn tokenize(text: &str) -> Vec<String> {
     out
 }
 
+/// Deepest nesting of `(` and `not` a rule may have. The parser recurses once per level;
+/// a limit keeps a hostile file (found by fuzzing: 100000 nested parentheses) from
+/// overflowing the stack, and no real rule base comes near it.
+pub const MAX_RULE_NESTING: usize = 64;
+
 struct Parser<'a> {
     toks: &'a [String],
     pos: usize,
     inputs: &'a [InputVariable],
     outputs: &'a [OutputVariable],
+    depth: usize,
 }
 
 type PResult<T> = std::result::Result<T, String>;
@@ -328,6 +335,23 @@ impl Parser<'_> {
     }
 
     fn unary(&mut self) -> PResult<Antecedent> {
+        let nests = self.peek_kw("not") || self.peek() == Some("(");
+        if nests {
+            self.depth += 1;
+            if self.depth > MAX_RULE_NESTING {
+                return Err(format!(
+                    "nesting of `(` and `not` deeper than {MAX_RULE_NESTING} levels"
+                ));
+            }
+        }
+        let e = self.unary_inner();
+        if nests {
+            self.depth -= 1;
+        }
+        e
+    }
+
+    fn unary_inner(&mut self) -> PResult<Antecedent> {
         if self.peek_kw("not") {
             self.pos += 1;
             return Ok(Antecedent::Not(Box::new(self.unary()?)));
