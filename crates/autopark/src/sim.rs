@@ -9,11 +9,12 @@
 
 use crate::controller::{StepRecord, TrackOptions, TwoStageController};
 use crate::drive::{track_path_ff_with, Faults, Noise};
+use crate::geometry::swept::check_segment;
 use crate::geometry::{check_path, Margins, OrientedRect, World};
 use crate::optimiser::{
     space_caches, GenerationRecord, Optimiser, OptimiserConfig, Plan, RouteSpec,
 };
-use crate::path::{Gear, Path};
+use crate::path::{Gear, Path, Segment};
 use crate::scenario::{EventKind, Scenario};
 use crate::vehicle::Pose;
 use serde::{Deserialize, Serialize};
@@ -393,8 +394,9 @@ pub fn simulate_with_caches(
             .segments
             .iter()
             .enumerate()
-            .flat_map(|(k, seg)| seg.steps.iter().map(move |st| (k, st)));
-        for (segment, st) in tagged {
+            .flat_map(|(k, seg)| seg.steps.iter().map(move |st| (k, st)))
+            .collect::<Vec<_>>();
+        for (i, &(segment, st)) in tagged.iter().enumerate() {
             let abs_t = t + st.t;
             last_t = st.t;
             let mut interrupt: Option<String> = None;
@@ -402,6 +404,19 @@ pub fn simulate_with_caches(
                 let ev = pending.remove(0);
                 match &ev.kind {
                     EventKind::Occupy(id) => {
+                        // Nobody can park where our car stands: such an event is refused.
+                        let ours = OrientedRect::footprint(&vehicle, st.pose);
+                        let under_us = sc.space(id).and_then(|s| s.polygon()).is_some_and(|p| {
+                            crate::geometry::rect_polygon_distance(&ours, &p) <= 0.0
+                        });
+                        if under_us {
+                            events.push(EventRecord {
+                                t: abs_t,
+                                kind: "occupy-refused".into(),
+                                detail: format!("{id} cannot be taken: our car stands in it"),
+                            });
+                            continue;
+                        }
                         occupied.insert(id.clone(), true);
                         occupied_at.insert(id.clone(), abs_t);
                         if let Some(s) = sc.spaces.iter_mut().find(|s| &s.id == id) {
@@ -444,6 +459,22 @@ pub fn simulate_with_caches(
                 }
             }
             let w = world_of(&sc, &extra_obstacles);
+            // Safety stop: if the motion to the next step would touch anything (a car
+            // parked since the plan was made, or the car off its path under faults), the
+            // car stops here, before the contact, and plans again.
+            if interrupt.is_none() {
+                if let Some(&(_, next)) = tagged.get(i + 1) {
+                    let piece = Segment::from_samples(st.gear, [(st.pose, 0.0), (next.pose, 0.0)]);
+                    if let Err(c) = check_segment(&vehicle, &w, &Margins::uniform(1e-3), &piece, 0)
+                    {
+                        let what = c
+                            .obstacle
+                            .and_then(|k| w.obstacles.get(k))
+                            .map_or("the drivable boundary".to_string(), |o| o.name.clone());
+                        interrupt = Some(format!("safety stop: the next step would touch {what}"));
+                    }
+                }
+            }
             if w.slack(&OrientedRect::footprint(&vehicle, st.pose), &Margins::ZERO)
                 .distance_m
                 <= 0.0

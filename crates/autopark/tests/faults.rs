@@ -132,13 +132,11 @@ fn steering_noise_and_a_fast_rate_limit_cause_no_contact() {
     }
 }
 
-/// A realistic road-wheel rate (30 deg/s) makes the tracker lag every full-lock switch,
-/// and nothing stops the car when its footprint drifts into a parked car: measured 179
-/// steps in contact on paper-lot (60 deg/s: 141, 120 deg/s: 56, 180 deg/s: 0). Ignored
-/// until the tracker waits for the wheels at curvature jumps (the car is at a cusp, or can
-/// slow down) or the simulator stops and re-plans when the slack to an obstacle vanishes.
+/// A realistic road-wheel rate (30 deg/s) makes the tracker lag every full-lock switch;
+/// before the simulator's safety stop the car drifted into a parked car (179 steps in
+/// contact on paper-lot; 60 deg/s: 141, 120 deg/s: 56, 180 deg/s: 0). Now it stops
+/// before the step that would touch and plans again (or fails with the reason).
 #[test]
-#[ignore = "known defect: tracking with a 30 deg/s steering-rate limit touches obstacles"]
 fn steering_rate_limit_30_deg_s_causes_no_contact() {
     safe_end(&rate_limited(30.0));
 }
