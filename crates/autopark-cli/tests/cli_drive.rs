@@ -1,40 +1,13 @@
 //! `autopark drive`: files, their headers, agreement with the library, bad arguments.
 
+mod common;
+use common::{autopark, fails_naming, is_png, repo, tmp};
+
 use autopark::controller::{seek_goal, DriveOptions, TwoStageController};
 use autopark::path::Gear;
 use autopark::vehicle::{Pose, Vehicle};
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn repo(rel: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(rel)
-}
-
-fn autopark(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_autopark"))
-        .args(args)
-        .output()
-        .expect("the autopark binary runs")
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
-fn fails_naming(o: &Output, needle: &str) {
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success(), "expected failure, stderr: {err}");
-    assert!(err.contains(needle), "stderr should name `{needle}`: {err}");
-    assert!(!err.contains("panicked"), "panic: {err}");
-}
-
-fn is_png(p: &Path) -> bool {
-    std::fs::read(p).is_ok_and(|b| b.starts_with(b"\x89PNG\r\n\x1a\n"))
-}
+use std::path::Path;
+use std::process::Output;
 
 fn rows(p: &Path) -> (String, Vec<Vec<f64>>) {
     let text = std::fs::read_to_string(p).unwrap();

@@ -1,21 +1,11 @@
 //! `autopark fuzzy eval` and `autopark fuzzy export` on the shipped controller.
 
+mod common;
+use common::{autopark, fails_naming, repo};
+
 use autopark::controller::TwoStageController;
 use std::path::PathBuf;
-use std::process::{Command, Output};
-
-fn repo(rel: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(rel)
-}
-
-fn autopark(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_autopark"))
-        .args(args)
-        .output()
-        .expect("the autopark binary runs")
-}
+use std::process::Output;
 
 fn tmp(name: &str) -> PathBuf {
     let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
@@ -35,13 +25,6 @@ fn outputs(o: &Output) -> Vec<(String, f64)> {
             (n.to_string(), v.parse().unwrap())
         })
         .collect()
-}
-
-fn fails_naming(o: &Output, needle: &str) {
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success(), "expected failure, stderr: {err}");
-    assert!(err.contains(needle), "stderr should name `{needle}`: {err}");
-    assert!(!err.contains("panicked"), "panic: {err}");
 }
 
 const FLL: &str = "controllers/paper-unoptimised.fll";

@@ -1,40 +1,11 @@
 //! `autopark plan` on a shipped scenario with a small GA: plan.json keys and
 //! consistency, history.csv, figures, bad arguments.
 
+mod common;
+use common::{autopark, fails_naming, is_png, repo, tmp};
+
 use serde_json::Value;
 use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn repo(rel: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(rel)
-}
-
-fn autopark(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_autopark"))
-        .args(args)
-        .output()
-        .expect("the autopark binary runs")
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
-fn fails_naming(o: &Output, needle: &str) {
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success(), "expected failure, stderr: {err}");
-    assert!(err.contains(needle), "stderr should name `{needle}`: {err}");
-    assert!(!err.contains("panicked"), "panic: {err}");
-}
-
-fn is_png(p: &Path) -> bool {
-    std::fs::read(p).is_ok_and(|b| b.starts_with(b"\x89PNG\r\n\x1a\n"))
-}
 
 fn keys(v: &Value) -> BTreeSet<&str> {
     v.as_object().unwrap().keys().map(String::as_str).collect()

@@ -1,32 +1,8 @@
 //! `autopark tune` with a small GA: files, headers, the written controller loads
 //! and reproduces the printed E, bad arguments.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn autopark(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_autopark"))
-        .args(args)
-        .output()
-        .expect("the autopark binary runs")
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
-fn fails_naming(o: &Output, needle: &str) {
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success(), "expected failure, stderr: {err}");
-    assert!(err.contains(needle), "stderr should name `{needle}`: {err}");
-    assert!(!err.contains("panicked"), "panic: {err}");
-}
-
-fn is_png(p: &Path) -> bool {
-    std::fs::read(p).is_ok_and(|b| b.starts_with(b"\x89PNG\r\n\x1a\n"))
-}
+mod common;
+use common::{autopark, fails_naming, is_png, tmp};
 
 /// The number after `E = ` on the line starting with `label`.
 fn e_of(out: &str, label: &str) -> f64 {
