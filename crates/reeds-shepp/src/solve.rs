@@ -73,9 +73,28 @@ pub fn solve(
     turning_radius: f64,
 ) -> Result<RsPath, RsError> {
     let q = normalised_query(start, goal, turning_radius)?;
-    shortest_word(q)
+    let best = shortest_word(q)
         .map(|w| to_path(&w, turning_radius))
-        .ok_or(RsError::NoPath)
+        .ok_or(RsError::NoPath)?;
+    // A goal straight ahead or behind at the same heading is the straight line. For very
+    // short lines the words' formulas take the angle of a near-zero vector, which rounding
+    // can turn into a full turn, so the line is checked directly (found by the
+    // "no longer than any drivable path" property test on a 3 cm line).
+    let (s0, c0) = start.2.sin_cos();
+    let (dx, dy) = (goal.0 - start.0, goal.1 - start.1);
+    let (along, across) = (c0 * dx + s0 * dy, -s0 * dx + c0 * dy);
+    let dth = (goal.2 - start.2 + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+        - std::f64::consts::PI;
+    if across.abs() <= 1e-12 * along.abs().max(1.0)
+        && dth.abs() <= 1e-12
+        && along.abs() < best.length
+    {
+        return Ok(RsPath::new(vec![RsSegment {
+            kind: crate::segment::Steer::Straight,
+            length: along,
+        }]));
+    }
+    Ok(best)
 }
 
 /// [`solve`] without the reason for a refusal: `None` for non-finite input or a
@@ -116,6 +135,27 @@ pub fn all_paths(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_very_short_straight_line_is_found() {
+        // The proptest failure that found it: a 2.9 cm line at a heading of -88.4 deg.
+        let a = (-10.744323206360086, 0.0, -1.5432384654014704);
+        let seg = RsSegment {
+            kind: crate::segment::Steer::Straight,
+            length: 0.029418473260419253,
+        };
+        let r = 4.798493633871286;
+        let b = RsPath::new(vec![seg]).end_pose(a, r).unwrap();
+        let p = solve(a, b, r).unwrap();
+        assert!(
+            (p.length - 0.029418473260419253).abs() < 1e-12,
+            "{}",
+            p.length
+        );
+        // And behind: reversing.
+        let p = solve(b, (b.0 - 0.01 * b.2.cos(), b.1 - 0.01 * b.2.sin(), b.2), r).unwrap();
+        assert!((p.length - 0.01).abs() < 1e-12 && p.segments[0].length < 0.0);
+    }
 
     #[test]
     fn invalid_inputs_are_named() {
