@@ -16,7 +16,6 @@ use crate::controller::{
 };
 use crate::path::{Path, Segment};
 use crate::vehicle::{Pose, Vehicle};
-use glam::DVec2;
 use rand::rngs::ChaCha8Rng;
 use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
@@ -165,16 +164,8 @@ fn track_segment(
     let len = seg.length_m();
     let end = seg.end().unwrap_or(*pose);
     let gear = seg.gear;
-    let travel = DVec2::new(end.theta.cos(), end.theta.sin()) * gear.sign();
     let look = opts.look_ahead_m.min(len.max(0.5));
-    let reference_at = |s: f64| -> Pose {
-        if s <= len {
-            seg.pose_at(s.max(0.0)).unwrap_or(end)
-        } else {
-            let p = end.position() + travel * (s - len);
-            Pose::new(p.x, p.y, end.theta)
-        }
-    };
+    let reference_at = |s: f64| -> Pose { seg.pose_along(s).unwrap_or(end) };
     let mut j = 0usize;
     let mut steps = Vec::new();
     let mut max_dev: f64 = 0.0;

@@ -120,6 +120,23 @@ impl Segment {
         Segment { gear, points }
     }
 
+    /// Pose at arc length `s`, continuing past the end along the straight extension of
+    /// the end heading in the direction of travel (trackers aim there so that the steering
+    /// goal does not collapse onto the end point). Before the start it is the start pose.
+    pub fn pose_along(&self, s: f64) -> Option<Pose> {
+        let len = self.length_m();
+        let end = self.end()?;
+        if s <= len {
+            return self.pose_at(s.max(0.0));
+        }
+        let d = (s - len) * self.gear.sign();
+        Some(Pose::new(
+            end.x + d * end.theta.cos(),
+            end.y + d * end.theta.sin(),
+            end.theta,
+        ))
+    }
+
     /// The same piece driven the other way: samples reversed, gear flipped. Curvature is
     /// along the heading, so it keeps its sign.
     pub fn reversed(&self) -> Segment {

@@ -35,7 +35,6 @@ use super::{ControllerError, TwoStageController};
 use crate::angle::{heading_error, wrap_pi};
 use crate::path::{Gear, Path, Segment};
 use crate::vehicle::{Pose, Vehicle};
-use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
 /// How a path is tracked.
@@ -211,16 +210,14 @@ fn track_segment(
     let len = seg.length_m();
     let end = seg.end().unwrap_or(*pose);
     let gear = seg.gear;
-    let travel = DVec2::new(end.theta.cos(), end.theta.sin()) * gear.sign();
     let mut j = 0usize;
     let mut steps = Vec::new();
     let mut max_dev: f64 = 0.0;
     let goal_at = |s: f64| -> Pose {
-        if s <= len || !opts.extend_past_end {
-            seg.pose_at(s.min(len)).unwrap_or(end)
+        if opts.extend_past_end {
+            seg.pose_along(s).unwrap_or(end)
         } else {
-            let p = end.position() + travel * (s - len);
-            Pose::new(p.x, p.y, end.theta)
+            seg.pose_at(s.min(len)).unwrap_or(end)
         }
     };
     let record = |pose: Pose, t: f64, phi: f64, v: f64, s: &super::Steering| StepRecord {
