@@ -135,6 +135,7 @@ fn lot(path: &Path) -> Result<(Net, Marking, Vec<LotRoute>)> {
             MoveKind::Move(k) => k.description(),
             MoveKind::Approach(k) => k.description(),
             MoveKind::Park => "park",
+            MoveKind::Connect => "free-space connection (hybrid A*)",
         };
         println!(
             "  {:<22} {:<8} {:<26} end ({:.2}, {:.2})",

@@ -6,8 +6,11 @@
 //! its centre: the GA chooses) and chooses its own point inside RFP_k; the space's
 //! manoeuvre then takes over.
 
-use crate::kernel::{Kernel, KernelError, LotRoute};
-use crate::optimiser::{RouteSpec, Waypoint};
+use crate::connect::MAX_START_HEADING_RAD;
+use crate::geometry::{Margins, OrientedRect, World};
+use crate::hybrid_astar::{self, HybridOptions};
+use crate::kernel::{ConnectEnd, Connection, Kernel, KernelError, LotRoute};
+use crate::optimiser::{Lead, RouteSpec, SpaceCache, Waypoint};
 use crate::scenario::Scenario;
 use crate::sim::RouteSource;
 use crate::vehicle::Pose;
@@ -16,6 +19,18 @@ use std::collections::{BTreeMap, BTreeSet};
 
 /// Fraction of a cell's half size a waypoint may move from the centre.
 const WAYPOINT_SPREAD: f64 = 0.6;
+
+/// Free-space connections are searched to at most this many free spaces, nearest
+/// (by Reeds-Shepp length to the goal) first: each search costs milliseconds.
+pub const CONNECT_MAX_SPACES: usize = 3;
+/// Ready-for-parking entries tried per space before a connection straight to the goal.
+pub const CONNECT_ENTRIES_PER_SPACE: usize = 3;
+/// Expansion budget of a search to a ready-for-parking entry: most that succeed need a
+/// few hundred, and the next entry is often easier than a long search for this one.
+/// Budgets in expansions, not seconds, keep runs reproducible from their seed.
+pub const CONNECT_ENTRY_EXPANSIONS: usize = 1_500;
+/// Expansion budget of a search straight to a space's goal pose.
+pub const CONNECT_GOAL_EXPANSIONS: usize = 6_000;
 
 /// The lot's Petri net kernel, kept in step with the run's occupancy.
 pub struct KernelRoutes {
@@ -43,6 +58,15 @@ impl KernelRoutes {
         })
     }
 
+    /// Takes the `Free` token of every space newly occupied.
+    fn apply(&mut self, occupied: &BTreeMap<String, bool>) {
+        for (id, occ) in occupied {
+            if *occ && !self.applied.contains(id) && self.kernel.occupy(id).is_ok() {
+                self.applied.insert(id.clone());
+            }
+        }
+    }
+
     /// The kernel.
     pub fn kernel(&self) -> &Kernel {
         &self.kernel
@@ -67,22 +91,171 @@ impl KernelRoutes {
             space: r.space.clone(),
             transitions: r.transitions.clone(),
             waypoints: cells,
+            lead: None,
         }
     }
 }
 
+impl KernelRoutes {
+    /// Whether no paper move can start at `pose`: the footprint centre outside the
+    /// aisle band, or the heading further from the aisle's than a first leg bends
+    /// ([`MAX_START_HEADING_RAD`]).
+    pub fn is_off_aisle(&self, pose: Pose) -> bool {
+        let g = self.kernel.lot().grid();
+        let dtheta = crate::angle::wrap_pi(pose.theta - g.frame.theta);
+        !g.holds(pose) || dtheta.abs() > MAX_START_HEADING_RAD
+    }
+
+    /// Free-space connections from `pose` (hybrid A* in `world`), for the free spaces
+    /// nearest by Reeds-Shepp length: to the best [`CONNECT_ENTRIES_PER_SPACE`] entries
+    /// of the space's ready-for-parking region (`caches`), else straight to its goal.
+    /// Each comes with the manoeuvre that follows it.
+    pub fn connections(
+        &self,
+        scenario: &Scenario,
+        world: &World,
+        caches: &[SpaceCache],
+        pose: Pose,
+    ) -> Vec<(Connection, Option<crate::path::Path>, Option<Margins>)> {
+        let v = &scenario.vehicle;
+        let radius = 1.0 / v.kappa_max();
+        let rs_len = |a: Pose, b: Pose| {
+            reeds_shepp::shortest_path((a.x, a.y, a.theta), (b.x, b.y, b.theta), radius)
+                .map_or(f64::INFINITY, |p| p.length)
+        };
+        let free = self.kernel.free_spaces();
+        let mut targets: Vec<(f64, &crate::space::Space)> = scenario
+            .spaces
+            .iter()
+            .filter(|s| free.contains(&s.id))
+            .map(|s| (rs_len(pose, s.goal_pose(v)), s))
+            .collect();
+        targets.sort_by(|a, b| a.0.total_cmp(&b.0).then_with(|| a.1.id.cmp(&b.1.id)));
+        let entry_opts = HybridOptions {
+            max_expansions: CONNECT_ENTRY_EXPANSIONS,
+            max_time_s: 60.0,
+            ..HybridOptions::default()
+        };
+        let goal_opts = HybridOptions {
+            max_expansions: CONNECT_GOAL_EXPANSIONS,
+            ..entry_opts.clone()
+        };
+        // Entries with room around them are reached more easily: up to 0.5 m of
+        // clearance counts against the length (2 m per metre of clearance).
+        let clearance = |p: Pose| {
+            world
+                .slack(&OrientedRect::footprint(v, p), &scenario.margins)
+                .slack_m
+                .clamp(0.0, 0.5)
+        };
+        // A car stopped closer than the margins to something (a re-plan part-way into a
+        // space) is planned with margins capped at half its clearance.
+        let start_clear = world
+            .slack(&OrientedRect::footprint(v, pose), &Margins::ZERO)
+            .slack_m;
+        let margins = scenario.margins.capped(0.5 * start_clear.max(0.0));
+        let reduced = (margins != scenario.margins).then_some(margins);
+        let mut out = Vec::new();
+        for (_, space) in targets.into_iter().take(CONNECT_MAX_SPACES) {
+            let mut entries: Vec<(f64, &(Pose, crate::path::Path))> = caches
+                .iter()
+                .find(|c| c.space == space.id)
+                .map(|c| {
+                    c.entries
+                        .iter()
+                        .map(|e| {
+                            let cost = rs_len(pose, e.0) + 3.0 * e.1.gear_changes() as f64
+                                - 2.0 * clearance(e.0);
+                            (cost, e)
+                        })
+                        .collect()
+                })
+                .unwrap_or_default();
+            entries.sort_by(|a, b| {
+                a.0.total_cmp(&b.0)
+                    .then_with(|| a.1 .0.x.total_cmp(&b.1 .0.x))
+            });
+            let mut found = None;
+            for (_, (entry, manoeuvre)) in entries.into_iter().take(CONNECT_ENTRIES_PER_SPACE) {
+                if let Ok(p) = hybrid_astar::plan(world, v, &margins, pose, *entry, &entry_opts) {
+                    found = Some((ConnectEnd::Ready, p.path, Some(manoeuvre.clone())));
+                    break;
+                }
+            }
+            if found.is_none() {
+                let goal = space.goal_pose(v);
+                if let Ok(p) = hybrid_astar::plan(world, v, &margins, pose, goal, &goal_opts) {
+                    found = Some((ConnectEnd::Parked, p.path, None));
+                }
+            }
+            if let Some((end, path, manoeuvre)) = found {
+                out.push((
+                    Connection {
+                        space: space.id.clone(),
+                        end,
+                        path,
+                    },
+                    manoeuvre,
+                    reduced,
+                ));
+            }
+        }
+        out
+    }
+}
+
 impl RouteSource for KernelRoutes {
+    /// The kernel with `connect_k` transitions for the connections hybrid A* finds
+    /// from `pose`, from the car's cell or, off the aisle, from `Off`; only routes that
+    /// start with a connection are returned, each with its path as the route's lead.
+    fn connect_routes(
+        &mut self,
+        scenario: &Scenario,
+        world: &World,
+        caches: &[SpaceCache],
+        pose: Pose,
+        occupied: &BTreeMap<String, bool>,
+    ) -> Vec<RouteSpec> {
+        self.apply(occupied);
+        let found = self.connections(scenario, world, caches, pose);
+        if found.is_empty() {
+            return Vec::new();
+        }
+        let conns: Vec<Connection> = found.iter().map(|(c, _, _)| c.clone()).collect();
+        let off = self.is_off_aisle(pose);
+        if self.kernel.connect(pose, off, &conns).is_err() {
+            return Vec::new();
+        }
+        let Ok(set) = self.kernel.routes() else {
+            return Vec::new();
+        };
+        set.all_routes()
+            .into_iter()
+            .filter_map(|r| {
+                let first = r.transitions.first()?;
+                let (c, manoeuvre, margins) =
+                    found.iter().find(|(c, _, _)| &c.transition_id() == first)?;
+                Some(RouteSpec {
+                    space: r.space.clone(),
+                    transitions: r.transitions.clone(),
+                    waypoints: Vec::new(),
+                    lead: Some(Lead {
+                        path: c.path.clone(),
+                        manoeuvre: manoeuvre.clone(),
+                        margins: *margins,
+                    }),
+                })
+            })
+            .collect()
+    }
+
     fn routes(
         &mut self,
         _scenario: &Scenario,
         pose: Pose,
         occupied: &BTreeMap<String, bool>,
     ) -> Vec<RouteSpec> {
-        for (id, occ) in occupied {
-            if *occ && !self.applied.contains(id) && self.kernel.occupy(id).is_ok() {
-                self.applied.insert(id.clone());
-            }
-        }
+        self.apply(occupied);
         match self.kernel.routes_from(pose) {
             Ok(set) => set
                 .all_routes()
@@ -105,11 +278,13 @@ impl RouteSource for KernelRoutes {
         let lot = self.kernel.lot();
         let net = lot.net();
         let m = self.kernel.marking();
-        let here = self.kernel.locate(pose).and_then(|c| lot.cell_place(c));
+        let off = lot.off_place().filter(|&p| m.tokens(p) > 0);
+        let here = off.or_else(|| self.kernel.locate(pose).and_then(|c| lot.cell_place(c)));
         net.places()
             .filter_map(|(id, p)| {
                 let name = p.id();
-                let car_place = lot.cell_of_place(id).is_some() || name.starts_with("RFP_");
+                let car_place =
+                    lot.cell_of_place(id).is_some() || name.starts_with("RFP_") || name == "Off";
                 let n = match (car_place, here) {
                     (true, Some(h)) => u32::from(h == id),
                     _ => m.tokens(id),

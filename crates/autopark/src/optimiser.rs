@@ -41,7 +41,7 @@ pub struct Waypoint {
 }
 
 /// A route to one space, as the optimiser needs it: the regions to cross, in order.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct RouteSpec {
     /// Target space id.
     pub space: String,
@@ -49,6 +49,35 @@ pub struct RouteSpec {
     pub transitions: Vec<String>,
     /// Regions crossed between the start and the ready-for-parking region.
     pub waypoints: Vec<Waypoint>,
+    /// A fixed path from the start, planned outside the paper's pieces (the kernel's
+    /// `connect_k`, hybrid A*): when present, the waypoints and the GA's
+    /// ready-for-parking point are not used.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lead: Option<Lead>,
+}
+
+/// A route's fixed first part (see [`RouteSpec::lead`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Lead {
+    /// From the start pose to a ready-for-parking pose, or to the goal.
+    pub path: Path,
+    /// The space's manoeuvre from where `path` ends, or `None` when `path` ends parked.
+    pub manoeuvre: Option<Path>,
+    /// Margins the lead was planned with when smaller than the optimiser's (a start
+    /// already closer than those to something); the whole route is checked with them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub margins: Option<Margins>,
+}
+
+impl Lead {
+    /// The whole path: the lead, then the manoeuvre, runs of one gear merged.
+    pub fn full_path(&self) -> Path {
+        let mut p = self.path.clone();
+        if let Some(m) = &self.manoeuvre {
+            p.extend(m.clone());
+        }
+        crate::arcs::merge_runs(p)
+    }
 }
 
 /// Why a decoded chromosome is infeasible.
@@ -280,6 +309,19 @@ impl<'a> Optimiser<'a> {
         routes: &[RouteSpec],
         values: &[f64],
     ) -> Result<(usize, Path), Infeasible> {
+        self.decode_with(start, routes, values, None)
+    }
+
+    /// [`decode`](Self::decode), with the routes' leads checked beforehand
+    /// (`leads[i]` for route i): a lead does not depend on the genes, so a plan checks
+    /// each once rather than once per chromosome.
+    fn decode_with(
+        &self,
+        start: Pose,
+        routes: &[RouteSpec],
+        values: &[f64],
+        leads: Option<&[Option<Result<Path, Infeasible>>]>,
+    ) -> Result<(usize, Path), Infeasible> {
         let route_index =
             (values.first().copied().unwrap_or(0.0) as usize).min(routes.len().saturating_sub(1));
         let Some(route) = routes.get(route_index) else {
@@ -287,6 +329,12 @@ impl<'a> Optimiser<'a> {
                 space: String::new(),
             });
         };
+        if let Some(lead) = &route.lead {
+            if let Some(Some(done)) = leads.and_then(|l| l.get(route_index)) {
+                return done.clone().map(|p| (route_index, p));
+            }
+            return self.check_lead(lead).map(|p| (route_index, p));
+        }
         let cache_index = self
             .caches
             .iter()
@@ -338,17 +386,44 @@ impl<'a> Optimiser<'a> {
                 segments: path.segments[..approach_segments].to_vec(),
             }
         };
-        if let Err(c) = check_path(&self.vehicle, self.world, &self.margins, &to_check) {
-            return Err(Infeasible::Collision {
+        self.check(&to_check)?;
+        Ok((route_index, crate::arcs::merge_runs(path)))
+    }
+
+    /// A lead's whole path, checked with the lead's margins where they are smaller.
+    fn check_lead(&self, lead: &Lead) -> Result<Path, Infeasible> {
+        let m = lead.margins.map_or(self.margins, |l| l.min(&self.margins));
+        self.check_with(&lead.full_path(), &m)
+    }
+
+    /// `path` itself when it keeps the margins in the world as it stands, else where
+    /// it does not.
+    fn check(&self, path: &Path) -> Result<Path, Infeasible> {
+        self.check_with(path, &self.margins)
+    }
+
+    fn check_with(&self, path: &Path, margins: &Margins) -> Result<Path, Infeasible> {
+        if path.max_abs_kappa() > self.vehicle.kappa_max() + 1e-9 {
+            return Err(Infeasible::Join {
+                leg: 0,
+                reason: format!(
+                    "curvature {:.4} 1/m above kappa_max {:.4} 1/m",
+                    path.max_abs_kappa(),
+                    self.vehicle.kappa_max()
+                ),
+            });
+        }
+        match check_path(&self.vehicle, self.world, margins, path) {
+            Ok(_) => Ok(path.clone()),
+            Err(c) => Err(Infeasible::Collision {
                 segment: c.segment,
                 at: [c.pose.x, c.pose.y],
                 obstacle: c
                     .obstacle
                     .and_then(|i| self.world.obstacles.get(i))
                     .map_or("the drivable boundary".to_string(), |o| o.name.clone()),
-            });
+            }),
         }
-        Ok((route_index, crate::arcs::merge_runs(path)))
     }
 
     /// Eq. 11's objectives of a path.
@@ -388,6 +463,10 @@ impl<'a> Optimiser<'a> {
                 .map(|vs| vs.iter().map(Value::as_f64).collect())
                 .unwrap_or_default()
         };
+        let leads: Vec<Option<Result<Path, Infeasible>>> = routes
+            .iter()
+            .map(|r| r.lead.as_ref().map(|l| self.check_lead(l)))
+            .collect();
         type Raw = Result<(usize, Objectives), Infeasible>;
         let memo: std::sync::Mutex<std::collections::HashMap<Vec<bool>, Raw>> = Default::default();
         let out = ga
@@ -400,7 +479,7 @@ impl<'a> Optimiser<'a> {
                     }
                     let values = decode_values(g);
                     let raw = self
-                        .decode(start, routes, &values)
+                        .decode_with(start, routes, &values, Some(&leads))
                         .map(|(i, p)| (i, self.objectives(&p)));
                     if let Ok(mut m) = memo.lock() {
                         m.insert(g.clone(), raw.clone());
@@ -440,7 +519,7 @@ impl<'a> Optimiser<'a> {
             })
             .collect();
         let values = decode_values(&out.best.genome);
-        match self.decode(start, routes, &values) {
+        match self.decode_with(start, routes, &values, Some(&leads)) {
             Ok((route_index, path)) => {
                 let route = routes.get(route_index).ok_or(PlanError::NoRoutes)?;
                 Ok(Plan {

@@ -225,6 +225,19 @@ pub trait RouteSource {
         pose: Pose,
         occupied: &BTreeMap<String, bool>,
     ) -> Vec<RouteSpec>;
+    /// Routes through free-space connections (the kernel's `connect_k`), asked for when
+    /// the routes of [`routes`](Self::routes) give no feasible plan. `world` is the
+    /// world as it stands, `caches` the spaces' manoeuvres. None by default.
+    fn connect_routes(
+        &mut self,
+        _scenario: &Scenario,
+        _world: &World,
+        _caches: &[crate::optimiser::SpaceCache],
+        _pose: Pose,
+        _occupied: &BTreeMap<String, bool>,
+    ) -> Vec<RouteSpec> {
+        Vec::new()
+    }
     /// The marking to record: tokens by place name.
     fn marking(
         &self,
@@ -329,12 +342,27 @@ pub fn simulate_with_caches(
             break;
         }
         let world = world_of(&sc, &extra_obstacles);
-        let routes = source.routes(&sc, pose, &occupied);
         let t0 = std::time::Instant::now();
+        let routes = source.routes(&sc, pose, &occupied);
         let mut cfg = OptimiserConfig::from_scenario(&sc);
         cfg.seed = cfg.seed.wrapping_add(plans.len() as u64);
         let opt = Optimiser::new(&vehicle, &sc.margins, &world, &caches);
-        let plan: Plan = match opt.plan(pose, &routes, &cfg) {
+        // The paper's routes first; where none gives a feasible path (the car off the
+        // aisle, facing the wrong way, part-way into a space), free-space connections.
+        let first = opt.plan(pose, &routes, &cfg);
+        let (routes, planned) = match first {
+            Ok(p) => (routes, Ok(p)),
+            Err(e) => {
+                let connected = source.connect_routes(&sc, &world, &caches, pose, &occupied);
+                if connected.is_empty() {
+                    (routes, Err(e))
+                } else {
+                    let p = opt.plan(pose, &connected, &cfg);
+                    (connected, p)
+                }
+            }
+        };
+        let plan: Plan = match planned {
             Ok(p) => p,
             Err(e) => {
                 reason = if routes.is_empty() {
@@ -640,6 +668,7 @@ impl RouteSource for DirectRoutes {
                 space: s.id.clone(),
                 transitions: vec![format!("approach_{}", s.id), format!("park_{}", s.id)],
                 waypoints: vec![],
+                lead: None,
             })
             .collect()
     }

@@ -613,13 +613,7 @@ fn capped(m: Margins, local: &LocalProblem, vehicle: &Vehicle) -> Margins {
             )
             .slack_m
     };
-    let c = 0.5 * clear(local.start).min(clear(local.goal)).max(0.0);
-    Margins {
-        wall_m: m.wall_m.min(c),
-        kerb_m: m.kerb_m.min(c),
-        parked_car_m: m.parked_car_m.min(c),
-        other_m: m.other_m.min(c),
-    }
+    m.capped(0.5 * clear(local.start).min(clear(local.goal)).max(0.0))
 }
 
 type Attempts = Vec<(Margins, String)>;

@@ -297,6 +297,7 @@ fn every_move_and_approach_rechecks_collision_free() {
                 assert!(lot.grid().holds(step.end));
             }
             Node::Parked(_) => panic!("{} parks without park", t.id),
+            Node::Off => panic!("{}: the built net has no Off place", t.id),
         }
     }
     // The paper's neighbourhood around the ready-for-parking region: the moves of

@@ -19,6 +19,7 @@ fn direct_routes(sc: &Scenario) -> Vec<RouteSpec> {
             space: s.id.clone(),
             transitions: vec![],
             waypoints: vec![],
+            lead: None,
         })
         .collect()
 }

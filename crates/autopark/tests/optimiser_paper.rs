@@ -100,6 +100,7 @@ fn from_inside_region_one_the_plan_is_one_reverse_run() {
         space: "S4".into(),
         transitions: vec!["park_S4".into()],
         waypoints: vec![],
+        lead: None,
     }];
     let plan = plan_with(&sc, &caches, *start, &routes, [1.0, 1.0, 1.0]);
     assert_eq!(plan.space, "S4");
@@ -121,6 +122,7 @@ fn beside_a_space_between_parked_cars_the_arcs_family_enters() {
         space: "S2".into(),
         transitions: vec!["park_S2".into()],
         waypoints: vec![],
+        lead: None,
     }];
     let plan = plan_with(&sc, &caches, start, &routes, [1.0, 1.0, 1.0]);
     assert_eq!(plan.space, "S2");

@@ -66,6 +66,28 @@ impl Margins {
             ObstacleKind::Other => self.other_m,
         }
     }
+    /// Every margin at most `c`: for a plan from a pose already closer than the margins
+    /// to something, which then keeps that smaller margin everywhere.
+    ///
+    /// ```
+    /// use autopark::geometry::Margins;
+    /// let m = Margins::default().capped(0.2);
+    /// assert_eq!((m.wall_m, m.parked_car_m), (0.2, 0.1));
+    /// ```
+    pub fn capped(&self, c: f64) -> Margins {
+        self.min(&Margins::uniform(c))
+    }
+
+    /// The smaller of two margins, kind by kind.
+    pub fn min(&self, other: &Margins) -> Margins {
+        Margins {
+            wall_m: self.wall_m.min(other.wall_m),
+            kerb_m: self.kerb_m.min(other.kerb_m),
+            parked_car_m: self.parked_car_m.min(other.parked_car_m),
+            other_m: self.other_m.min(other.other_m),
+        }
+    }
+
     /// The same margin for every kind.
     pub fn uniform(m: f64) -> Margins {
         Margins {

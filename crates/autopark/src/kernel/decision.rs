@@ -6,6 +6,7 @@
 //! paper's "the token is transferred from the original place to an alternative
 //! position".
 
+use super::connection::Connection;
 use super::lot_net::{LotError, LotNet};
 use crate::path::Gear;
 use crate::scenario::Scenario;
@@ -230,6 +231,10 @@ impl RouteSet {
 /// The decision kernel: the lot net with the car's current marking.
 #[derive(Debug, Clone)]
 pub struct Kernel {
+    /// The lot net as built, without connections.
+    base: LotNet,
+    /// The net routes are read from: `base`, or `base` with the connections of the
+    /// last [`connect`](Kernel::connect).
     lot: LotNet,
     marking: Marking,
     limits: RouteLimits,
@@ -246,6 +251,7 @@ impl Kernel {
     pub fn from_lot(lot: LotNet) -> Kernel {
         let marking = lot.net().initial_marking();
         Kernel {
+            base: lot.clone(),
             lot,
             marking,
             limits: RouteLimits::default(),
@@ -341,10 +347,63 @@ impl Kernel {
             .reachability(&self.marking, self.limits.max_markings)?)
     }
 
-    /// Relocates the car to `pose` and returns the routes from there.
+    /// Relocates the car to `pose` and returns the routes from there (over the lot net
+    /// without connections).
     pub fn routes_from(&mut self, pose: Pose) -> Result<RouteSet, KernelError> {
+        self.disconnect();
         let _ = self.place_car(pose);
         self.routes()
+    }
+
+    /// Adds free-space connections (`connect_k` transitions) and puts the car where they
+    /// start: in the cell of `pose`, or, with `off_aisle`, in a place `Off` from which
+    /// only connections lead (the paper's moves need the car in a cell heading along
+    /// the aisle). Replaces the connections of an earlier call; `Free` tokens are kept.
+    /// Routes are then read by [`routes`](Self::routes) as usual.
+    pub fn connect(
+        &mut self,
+        pose: Pose,
+        off_aisle: bool,
+        connections: &[Connection],
+    ) -> Result<(), KernelError> {
+        let free: Vec<bool> = self
+            .base
+            .spaces()
+            .iter()
+            .map(|s| self.marking.tokens(s.free) > 0)
+            .collect();
+        let is_free = |k: usize| free.get(k).copied().unwrap_or(false);
+        let cell = if off_aisle { None } else { self.locate(pose) };
+        let lot = self.base.with_connections(cell, connections)?;
+        let marking = match cell {
+            Some(c) => lot.marking(c, is_free),
+            None => lot
+                .marking_off(is_free)
+                .unwrap_or_else(|| lot.marking(usize::MAX, is_free)),
+        };
+        self.lot = lot;
+        self.marking = marking;
+        Ok(())
+    }
+
+    /// Drops the connections of [`connect`](Self::connect), keeping `Free` tokens; the
+    /// car token goes nowhere until [`place_car`](Self::place_car).
+    pub fn disconnect(&mut self) {
+        if self.lot.off_place().is_none()
+            && self.lot.net().transition_count() == self.base.net().transition_count()
+        {
+            return;
+        }
+        let free: Vec<bool> = self
+            .base
+            .spaces()
+            .iter()
+            .map(|s| self.marking.tokens(s.free) > 0)
+            .collect();
+        self.lot = self.base.clone();
+        self.marking = self
+            .lot
+            .marking(usize::MAX, |k| free.get(k).copied().unwrap_or(false));
     }
 
     /// For each free space, the simple firing sequences from the current marking to a

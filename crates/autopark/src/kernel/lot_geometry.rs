@@ -52,6 +52,9 @@ pub enum Node {
     Ready(usize),
     /// The car parked in space k.
     Parked(usize),
+    /// The car off the aisle's cells, or in one but heading across the aisle: where
+    /// the paper's moves cannot start and only a `connect_k` transition leads on.
+    Off,
 }
 
 /// What a transition of the lot net does.
@@ -63,14 +66,20 @@ pub enum MoveKind {
     Approach(ManoeuvreKind),
     /// The space's parking manoeuvre, from its ready-for-parking region.
     Park,
+    /// A free-space path (hybrid A*) from where the car is to RFP_k, or straight to
+    /// PG_k: added by [`Kernel::connect`](super::Kernel::connect) only when the search
+    /// found one.
+    Connect,
 }
 
 impl MoveKind {
-    /// `T1`..`T6` for moves and approaches, `park` for parking.
+    /// `T1`..`T6` for moves and approaches, `park` for parking, `connect` for
+    /// free-space connections.
     pub fn label(self) -> &'static str {
         match self {
             MoveKind::Move(k) | MoveKind::Approach(k) => k.label(),
             MoveKind::Park => "park",
+            MoveKind::Connect => "connect",
         }
     }
 }
@@ -87,6 +96,9 @@ pub enum Shape {
     Quintic(Quintic),
     /// The space's own parking manoeuvre (rebuilt by `regions::Manoeuvre`).
     Park,
+    /// A planned free-space path, kept with the connection that added the transition
+    /// (see [`Connection`](super::Connection)).
+    Planned,
 }
 
 /// One feasible manoeuvre between two places.
@@ -118,7 +130,7 @@ impl LotMove {
                 Some(Segment::line(self.start, length_m, self.gear, spacing_m))
             }
             Shape::Quintic(q) => Some(q.segment(&self.end, spacing_m)),
-            Shape::Park => None,
+            Shape::Park | Shape::Planned => None,
         }
     }
 }

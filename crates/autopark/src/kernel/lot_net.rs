@@ -9,7 +9,8 @@
 //! transitions.
 
 use super::aisle::{AisleError, AisleGrid};
-use super::lot_geometry::{LotGeometry, LotMove, MoveKind, Node};
+use super::connection::{ConnectEnd, Connection};
+use super::lot_geometry::{LotGeometry, LotMove, MoveKind, Node, Shape};
 use crate::scenario::Scenario;
 use crate::vehicle::Pose;
 use petri::{Marking, Net, NetError, PlaceId, TransitionId};
@@ -68,10 +69,13 @@ pub struct LotNet {
     cells: Vec<PlaceId>,
     spaces: Vec<SpacePlaces>,
     transitions: Vec<LotTransition>,
+    /// The `Off` place, in a net built by [`with_connections`](LotNet::with_connections)
+    /// for a car off the aisle.
+    off: Option<PlaceId>,
 }
 
 /// A space id made safe for a node id (letters, digits, `_`, `-`, `.`).
-fn sanitise(id: &str) -> String {
+pub(crate) fn sanitise(id: &str) -> String {
     id.chars()
         .map(|c| {
             if c.is_ascii_alphanumeric() || c == '_' || c == '-' || c == '.' {
@@ -137,6 +141,7 @@ impl LotNet {
             Node::Cell(i) => cells.get(i).copied(),
             Node::Ready(k) => parks.get(k).map(|p| p.0),
             Node::Parked(k) => parks.get(k).map(|p| p.1),
+            Node::Off => None,
         };
         let label_of = |node: Node, net: &Net, parks: &[(PlaceId, PlaceId, PlaceId)]| {
             place_of(node, parks)
@@ -197,7 +202,95 @@ impl LotNet {
             cells,
             spaces,
             transitions,
+            off: None,
         })
+    }
+
+    /// This net with free-space connections added as `connect_k` transitions, from the
+    /// car's cell (`from = Some(cell)`) or from a new place `Off` (`None`: the car is
+    /// where no aisle move starts). A connection ending in PG_k also takes `Free_k`, as
+    /// `park_k` does, so it is disabled once the space is taken. Connections to spaces
+    /// the lot does not have are skipped. The base net is unchanged.
+    pub fn with_connections(
+        &self,
+        from: Option<usize>,
+        connections: &[Connection],
+    ) -> Result<LotNet, LotError> {
+        let mut lot = self.clone();
+        let (from_place, from_node) = match from {
+            Some(cell) => match lot.cells.get(cell) {
+                Some(&p) => (p, Node::Cell(cell)),
+                None => return Ok(lot),
+            },
+            None => {
+                let p = match lot.off {
+                    Some(p) => p,
+                    None => {
+                        let p = lot.net.add_place("Off", 0)?;
+                        lot.net.set_place_capacity(p, Some(1))?;
+                        lot.off = Some(p);
+                        p
+                    }
+                };
+                (p, Node::Off)
+            }
+        };
+        for c in connections {
+            let Some(k) = lot.space_index(&c.space) else {
+                continue;
+            };
+            let Some(sp) = lot.spaces.get(k).cloned() else {
+                continue;
+            };
+            let (Some(start), Some(end)) = (c.path.start(), c.path.end()) else {
+                continue;
+            };
+            let id = c.transition_id();
+            let t = lot.net.add_transition(&id)?;
+            lot.net.add_arc_in(from_place, t, 1)?;
+            let (to, to_node) = match c.end {
+                ConnectEnd::Ready => (sp.ready, Node::Ready(k)),
+                ConnectEnd::Parked => {
+                    lot.net.add_arc_in(sp.free, t, 1)?;
+                    (sp.parked, Node::Parked(k))
+                }
+            };
+            lot.net.add_arc_out(t, to, 1)?;
+            lot.transitions.push(LotTransition {
+                transition: t,
+                id,
+                from: from_place,
+                to,
+                step: LotMove {
+                    kind: MoveKind::Connect,
+                    gear: c.first_gear(),
+                    from: from_node,
+                    to: to_node,
+                    start,
+                    end,
+                    shape: Shape::Planned,
+                },
+            });
+        }
+        Ok(lot)
+    }
+
+    /// The `Off` place, if this net has one.
+    pub fn off_place(&self) -> Option<PlaceId> {
+        self.off
+    }
+
+    /// A marking with the car in `Off` (see [`with_connections`](Self::with_connections))
+    /// and a `Free` token in each space for which `free` says so; `None` when the net
+    /// has no `Off` place.
+    pub fn marking_off(&self, free: impl Fn(usize) -> bool) -> Option<Marking> {
+        let off = self.off?;
+        let mut m = Marking::zeros(self.net.place_count());
+        let _ = m.set(off, 1);
+        for (k, s) in self.spaces.iter().enumerate() {
+            let _ = m.set(s.free, u32::from(free(k)));
+        }
+        Some(m)
     }
 
     /// Puts the car (in M0) in the cell that holds `pose`, and returns that cell's
@@ -216,6 +309,7 @@ impl LotNet {
             .iter()
             .copied()
             .chain(self.spaces.iter().flat_map(|s| [s.ready, s.parked]))
+            .chain(self.off)
             .collect();
         for p in car_places {
             self.net.set_initial_tokens(p, 0)?;
@@ -275,7 +369,8 @@ impl LotNet {
             .or_else(|| self.transitions.iter().find(|lt| lt.transition == t))
     }
 
-    /// Number of transitions of each kind: cell moves, approaches, parks.
+    /// Number of transitions of each kind: cell moves, approaches, parks (connections
+    /// are not counted).
     pub fn transition_counts(&self) -> (usize, usize, usize) {
         let mut c = (0, 0, 0);
         for t in &self.transitions {
@@ -283,6 +378,7 @@ impl LotNet {
                 MoveKind::Move(_) => c.0 += 1,
                 MoveKind::Approach(_) => c.1 += 1,
                 MoveKind::Park => c.2 += 1,
+                MoveKind::Connect => {}
             }
         }
         c

@@ -11,12 +11,14 @@
 //! routes to the free spaces from the current marking.
 
 pub mod aisle;
+pub mod connection;
 pub mod decision;
 pub mod local_net;
 pub mod lot_geometry;
 pub mod lot_net;
 
 pub use aisle::{AisleError, AisleGrid, Cell};
+pub use connection::{ConnectEnd, Connection};
 pub use decision::{
     gear_runs, GearRun, Kernel, KernelError, LotRoute, RouteLimits, RouteSet, SpaceRoutes,
 };

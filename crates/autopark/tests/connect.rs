@@ -1,0 +1,157 @@
+//! The kernel's free-space connections (`connect_k`, hybrid A*): a car where no paper
+//! move starts still gets routes from the Petri net, and the whole loop parks it.
+
+use autopark::controller::TwoStageController;
+use autopark::geometry::check_path;
+use autopark::kernel::MoveKind;
+use autopark::kernel_routes::KernelRoutes;
+use autopark::optimiser::space_caches;
+use autopark::scenario::Scenario;
+use autopark::sim::{simulate, Outcome, RouteSource, SimOptions};
+use autopark::vehicle::Pose;
+use std::collections::BTreeMap;
+
+fn load(name: &str) -> Scenario {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios")
+        .join(name);
+    Scenario::load(&path).unwrap()
+}
+
+fn occupancy(sc: &Scenario) -> BTreeMap<String, bool> {
+    sc.spaces
+        .iter()
+        .map(|s| (s.id.clone(), s.occupied))
+        .collect()
+}
+
+/// Facing away from every space, in the middle of the aisle.
+fn facing_away() -> Pose {
+    Pose::new(12.0, 5.5, std::f64::consts::PI)
+}
+
+#[test]
+fn off_the_aisle_the_net_gets_connections_from_off() {
+    let sc = load("paper-lot.toml");
+    let caches = space_caches(&sc);
+    let world = sc.world();
+    let mut k = KernelRoutes::new(&sc).unwrap();
+    let pose = facing_away();
+    assert!(k.is_off_aisle(pose));
+    assert!(
+        !k.is_off_aisle(sc.start),
+        "the scenario's start is on the aisle"
+    );
+    let routes = k.connect_routes(&sc, &world, &caches, pose, &occupancy(&sc));
+    assert!(!routes.is_empty());
+    let net = k.kernel().lot().net();
+    assert!(net.place_id("Off").is_some());
+    let free: Vec<String> = k.kernel().free_spaces();
+    for r in &routes {
+        assert!(free.contains(&r.space), "{} is not free", r.space);
+        let first = r.transitions.first().unwrap();
+        assert_eq!(first, &format!("connect_{}", r.space));
+        let lead = r.lead.as_ref().unwrap();
+        // Ends in RFP_k with park_k following, or straight in PG_k.
+        match &lead.manoeuvre {
+            Some(m) => {
+                assert_eq!(r.transitions.len(), 2);
+                assert_eq!(r.transitions[1], format!("park_{}", r.space));
+                let (a, b) = (lead.path.end().unwrap(), m.start().unwrap());
+                assert!((a.position() - b.position()).length() < 1e-6);
+            }
+            None => assert_eq!(r.transitions.len(), 1),
+        }
+        let full = lead.full_path();
+        let start = full.start().unwrap();
+        assert!((start.position() - pose.position()).length() < 1e-9);
+        let goal = sc.space(&r.space).unwrap().goal_pose(&sc.vehicle);
+        assert!((full.end().unwrap().position() - goal.position()).length() < 1e-6);
+        assert!(full.max_abs_kappa() <= sc.vehicle.kappa_max() + 1e-9);
+        assert!(check_path(&sc.vehicle, &world, &sc.margins, &full).is_ok());
+    }
+    // The connect transitions are in the side table with their kind.
+    let connects = k
+        .kernel()
+        .lot()
+        .transitions()
+        .iter()
+        .filter(|t| t.step.kind == MoveKind::Connect)
+        .count();
+    assert_eq!(connects, routes.len());
+    // The recorded marking has the car in Off.
+    let m = k.marking(&sc, pose, &occupancy(&sc));
+    assert_eq!(m.get("Off"), Some(&1));
+}
+
+#[test]
+fn a_taken_space_gets_no_connection() {
+    let sc = load("paper-lot.toml");
+    let caches = space_caches(&sc);
+    let world = sc.world();
+    let mut k = KernelRoutes::new(&sc).unwrap();
+    let pose = facing_away();
+    let all = k.connect_routes(&sc, &world, &caches, pose, &occupancy(&sc));
+    let taken = all.first().unwrap().space.clone();
+    let mut occ = occupancy(&sc);
+    occ.insert(taken.clone(), true);
+    let rest = k.connect_routes(&sc, &world, &caches, pose, &occ);
+    assert!(
+        rest.iter().all(|r| r.space != taken),
+        "{taken} still offered"
+    );
+}
+
+#[test]
+fn a_car_facing_away_parks_through_a_connection() {
+    let mut sc = load("paper-lot.toml");
+    sc.start = facing_away();
+    let mut ctrl = TwoStageController::paper_unoptimised();
+    let mut kernel = KernelRoutes::new(&sc).unwrap();
+    let r = simulate(&sc, &mut ctrl, &mut kernel, &SimOptions::from_scenario(&sc));
+    println!(
+        "{:?} {} {:?} route {:?} N_g {} D {:.2} err {:.3} m {:.2} deg plan {:.0} ms",
+        r.outcome,
+        r.reason,
+        r.space,
+        r.plans.first().map(|p| p.route.clone()),
+        r.gear_changes,
+        r.length_m,
+        r.final_error_m,
+        r.final_error_deg,
+        r.plans.first().map_or(0.0, |p| p.plan_ms)
+    );
+    assert_eq!(r.outcome, Outcome::Parked, "{}", r.reason);
+    assert_eq!(r.collisions, 0);
+    assert!(r.plans[0].route[0].starts_with("connect_"));
+    assert!(r.final_error_m <= 0.1 && r.final_error_deg <= 2.0);
+}
+
+/// Across the aisle (heading 90 deg) and part-way out of a space: both need connections.
+#[test]
+fn across_the_aisle_and_part_way_out_of_a_space_park_too() {
+    for start in [
+        Pose::new(14.0, 4.5, std::f64::consts::FRAC_PI_2),
+        // Nose 0.5 rad out of S4 towards the aisle, rear in the space.
+        Pose::new(21.5, 1.9, 0.5),
+    ] {
+        let mut sc = load("paper-lot.toml");
+        sc.start = start;
+        let mut ctrl = TwoStageController::paper_unoptimised();
+        let mut kernel = KernelRoutes::new(&sc).unwrap();
+        assert!(kernel.is_off_aisle(start));
+        let r = simulate(&sc, &mut ctrl, &mut kernel, &SimOptions::from_scenario(&sc));
+        println!(
+            "{start:?}: {:?} {} {:?} route {:?} N_g {} D {:.2}",
+            r.outcome,
+            r.reason,
+            r.space,
+            r.plans.first().map(|p| p.route.clone()),
+            r.gear_changes,
+            r.length_m
+        );
+        assert_eq!(r.outcome, Outcome::Parked, "{start:?}: {}", r.reason);
+        assert_eq!(r.collisions, 0);
+        assert!(r.final_error_m <= 0.1 && r.final_error_deg <= 2.0);
+    }
+}
