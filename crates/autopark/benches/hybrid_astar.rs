@@ -1,8 +1,11 @@
-//! Hybrid A* on the TPCAP preliminary cases (target for case 1: < 50 ms in release).
-//! Only the planning is timed: the case is parsed and moved to its local frame once.
+//! Hybrid A* on the TPCAP preliminary cases (target for case 1: < 50 ms in release), and
+//! on `scenarios/paper-single-space.toml` (start to space S2), the problem that
+//! `scripts/ompl_rrtconnect.py` gives OMPL's RRTConnect for the ratio in the README.
+//! Only the planning is timed: each case is parsed and moved to its local frame once.
 
 use autopark::geometry::Margins;
 use autopark::hybrid_astar::{plan, HybridOptions};
+use autopark::scenario::Scenario;
 use autopark::tpcap::{parse, tpcap_vehicle};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
@@ -37,6 +40,27 @@ fn bench(c: &mut Criterion) {
                 )
             })
         });
+    }
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenarios/paper-single-space.toml"
+    );
+    match Scenario::load(std::path::Path::new(file)) {
+        Ok(sc) => match sc.space("S2").map(|s| s.goal_pose(&sc.vehicle)) {
+            Some(goal) => {
+                let world = sc.world();
+                group.bench_function("paper-single-space", |b| {
+                    b.iter(|| {
+                        black_box(
+                            plan(&world, &sc.vehicle, &sc.margins, sc.start, goal, &opts)
+                                .map(|p| p.stats.expansions),
+                        )
+                    })
+                });
+            }
+            None => eprintln!("{file}: no space S2, bench skipped"),
+        },
+        Err(e) => eprintln!("{e}: bench skipped"),
     }
     group.finish();
 }
