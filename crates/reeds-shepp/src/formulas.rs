@@ -9,9 +9,26 @@
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
-/// Slack on the sign tests: parameters this close to zero count as zero, so a word
-/// whose first arc is `-1e-16` because of rounding is still accepted.
-const ZERO: f64 = 10.0 * f64::EPSILON;
+/// Slack on the sign and domain tests, in turning radii: a parameter this close to
+/// zero on the wrong side counts as zero (and is set to zero), and a square root or
+/// arc sine this close outside its domain is taken at the domain's edge. Goals that
+/// lie on a word's boundary (`L+ R+`, which is `L+ S+ R+` with a zero line) come out of
+/// the formulas a few rounding errors to either side; without the slack the optimum was
+/// missed about once in a few thousand random drivable paths. Setting a parameter of at
+/// most `1e-10` to zero moves the end pose by at most `1e-10 r`.
+const TOL: f64 = 1e-10;
+
+/// `x` if it is non-negative up to [`TOL`] (then clamped to >= 0).
+#[inline]
+fn nonneg(x: f64) -> Option<f64> {
+    (x >= -TOL).then_some(x.max(0.0))
+}
+
+/// `x` if it is non-positive up to [`TOL`] (then clamped to <= 0).
+#[inline]
+fn nonpos(x: f64) -> Option<f64> {
+    (x <= TOL).then_some(x.min(0.0))
+}
 
 /// Wraps an angle to `[-pi, pi]`.
 ///
@@ -107,14 +124,9 @@ pub(crate) fn lp_sp_lp(q: Query) -> Option<[f64; 3]> {
     let xi = q.x - q.sin_phi;
     let eta = q.y - 1.0 + q.cos_phi;
     let u = norm(xi, eta);
-    let t = eta.atan2(xi);
-    if t >= -ZERO {
-        let v = mod2pi(q.phi - t);
-        if v >= -ZERO {
-            return Some([t, u, v]);
-        }
-    }
-    None
+    let t = nonneg(eta.atan2(xi))?;
+    let v = nonneg(mod2pi(q.phi - t))?;
+    Some([t, u, v])
 }
 
 /// Formula 8.2: `L+ S+ R+`.
@@ -122,15 +134,13 @@ pub(crate) fn lp_sp_rp(q: Query) -> Option<[f64; 3]> {
     let xi = q.x + q.sin_phi;
     let eta = q.y - 1.0 - q.cos_phi;
     let u1_sq = xi * xi + eta * eta;
-    if u1_sq >= 4.0 {
+    if u1_sq >= 4.0 - TOL {
         let t1 = eta.atan2(xi);
-        let u = (u1_sq - 4.0).sqrt();
+        let u = (u1_sq - 4.0).max(0.0).sqrt();
         let theta = 2.0_f64.atan2(u);
-        let t = mod2pi(t1 + theta);
-        let v = mod2pi(t - q.phi);
-        if t >= -ZERO && v >= -ZERO {
-            return Some([t, u, v]);
-        }
+        let t = nonneg(mod2pi(t1 + theta))?;
+        let v = nonneg(mod2pi(t - q.phi))?;
+        return Some([t, u, v]);
     }
     None
 }
@@ -141,14 +151,12 @@ pub(crate) fn lp_rm_l(q: Query) -> Option<[f64; 3]> {
     let xi = q.x - q.sin_phi;
     let eta = q.y - 1.0 + q.cos_phi;
     let u1 = norm(xi, eta);
-    if u1 <= 4.0 {
+    if u1 <= 4.0 + TOL {
         let theta = eta.atan2(xi);
-        let u = -2.0 * (0.25 * u1).asin();
-        let t = mod2pi(theta + 0.5 * u + PI);
+        let u = nonpos(-2.0 * (0.25 * u1).min(1.0).asin())?;
+        let t = nonneg(mod2pi(theta + 0.5 * u + PI))?;
         let v = mod2pi(q.phi - t + u);
-        if t >= -ZERO && u <= ZERO {
-            return Some([t, u, v]);
-        }
+        return Some([t, u, v]);
     }
     None
 }
@@ -177,12 +185,10 @@ pub(crate) fn lp_rup_lum_rm(q: Query) -> Option<[f64; 3]> {
     let xi = q.x + q.sin_phi;
     let eta = q.y - 1.0 - q.cos_phi;
     let rho = 0.25 * (2.0 + norm(xi, eta));
-    if rho <= 1.0 {
-        let u = rho.acos();
+    if rho <= 1.0 + TOL {
+        let u = rho.min(1.0).acos();
         let (t, v) = tau_omega(u, -u, xi, eta, q.phi);
-        if t >= -ZERO && v <= ZERO {
-            return Some([t, u, v]);
-        }
+        return Some([nonneg(t)?, u, nonpos(v)?]);
     }
     None
 }
@@ -193,13 +199,12 @@ pub(crate) fn lp_rum_lum_rp(q: Query) -> Option<[f64; 3]> {
     let xi = q.x + q.sin_phi;
     let eta = q.y - 1.0 - q.cos_phi;
     let rho = (20.0 - xi * xi - eta * eta) / 16.0;
-    if (0.0..=1.0).contains(&rho) {
-        let u = -rho.acos();
-        if u >= -FRAC_PI_2 {
+    if (-TOL..=1.0 + TOL).contains(&rho) {
+        let u = -rho.clamp(0.0, 1.0).acos();
+        if u >= -FRAC_PI_2 - TOL {
+            let u = u.max(-FRAC_PI_2);
             let (t, v) = tau_omega(u, u, xi, eta, q.phi);
-            if t >= -ZERO && v >= -ZERO {
-                return Some([t, u, v]);
-            }
+            return Some([nonneg(t)?, u, nonneg(v)?]);
         }
     }
     None
@@ -211,15 +216,13 @@ pub(crate) fn lp_rm_sm_lm(q: Query) -> Option<[f64; 3]> {
     let xi = q.x - q.sin_phi;
     let eta = q.y - 1.0 + q.cos_phi;
     let rho = norm(xi, eta);
-    if rho >= 2.0 {
+    if rho >= 2.0 - TOL {
         let theta = eta.atan2(xi);
-        let r = (rho * rho - 4.0).sqrt();
-        let u = 2.0 - r;
-        let t = mod2pi(theta + r.atan2(-2.0));
-        let v = mod2pi(q.phi - FRAC_PI_2 - t);
-        if t >= -ZERO && u <= ZERO && v <= ZERO {
-            return Some([t, u, v]);
-        }
+        let r = (rho * rho - 4.0).max(0.0).sqrt();
+        let u = nonpos(2.0 - r)?;
+        let t = nonneg(mod2pi(theta + r.atan2(-2.0)))?;
+        let v = nonpos(mod2pi(q.phi - FRAC_PI_2 - t))?;
+        return Some([t, u, v]);
     }
     None
 }
@@ -230,13 +233,11 @@ pub(crate) fn lp_rm_sm_rm(q: Query) -> Option<[f64; 3]> {
     let xi = q.x + q.sin_phi;
     let eta = q.y - 1.0 - q.cos_phi;
     let rho = norm(eta, xi);
-    if rho >= 2.0 {
-        let t = xi.atan2(-eta);
-        let u = 2.0 - rho;
-        let v = mod2pi(t + FRAC_PI_2 - q.phi);
-        if t >= -ZERO && u <= ZERO && v <= ZERO {
-            return Some([t, u, v]);
-        }
+    if rho >= 2.0 - TOL {
+        let t = nonneg(xi.atan2(-eta))?;
+        let u = nonpos(2.0 - rho)?;
+        let v = nonpos(mod2pi(t + FRAC_PI_2 - q.phi))?;
+        return Some([t, u, v]);
     }
     None
 }
@@ -247,15 +248,13 @@ pub(crate) fn lp_rm_s_lm_rp(q: Query) -> Option<[f64; 3]> {
     let xi = q.x + q.sin_phi;
     let eta = q.y - 1.0 - q.cos_phi;
     let rho = norm(xi, eta);
-    if rho >= 2.0 {
-        let u = 4.0 - (rho * rho - 4.0).sqrt();
-        if u <= ZERO {
-            let t = mod2pi(((4.0 - u) * xi - 2.0 * eta).atan2(-2.0 * xi + (u - 4.0) * eta));
-            let v = mod2pi(t - q.phi);
-            if t >= -ZERO && v >= -ZERO {
-                return Some([t, u, v]);
-            }
-        }
+    if rho >= 2.0 - TOL {
+        let u = nonpos(4.0 - (rho * rho - 4.0).max(0.0).sqrt())?;
+        let t = nonneg(mod2pi(
+            ((4.0 - u) * xi - 2.0 * eta).atan2(-2.0 * xi + (u - 4.0) * eta),
+        ))?;
+        let v = nonneg(mod2pi(t - q.phi))?;
+        return Some([t, u, v]);
     }
     None
 }

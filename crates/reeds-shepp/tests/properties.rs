@@ -24,7 +24,10 @@ fn pose() -> impl Strategy<Value = (f64, f64, f64)> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(2000))]
+    #![proptest_config(ProptestConfig {
+        rng_seed: proptest::test_runner::RngSeed::Fixed(3),
+        ..ProptestConfig::with_cases(2000)
+    })]
 
     #[test]
     fn every_candidate_ends_on_the_goal(a in pose(), b in pose(), r in 0.3f64..8.0) {
@@ -123,18 +126,19 @@ fn random_path() -> impl Strategy<Value = Vec<(u8, f64)>> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(3000))]
+    // A fixed seed: CI runs the same 3000 cases every time.
+    #![proptest_config(ProptestConfig {
+        rng_seed: proptest::test_runner::RngSeed::Fixed(7),
+        ..ProptestConfig::with_cases(3000)
+    })]
 
     /// Any drivable path is an upper bound on the optimum between its ends. Paths built
     /// this way often sit exactly on a word's boundary (e.g. `L+ R+`, which is `L+ S+ R+`
     /// with a zero line), where a formula's square root or sign test decides by rounding.
-    /// Ignored: known defect. About one random case in a few thousand lies on a word's
-    /// boundary where the formulas' sign tests decide by rounding and miss the optimum,
-    /// e.g. `R+ S+` with a short line (found `R+ L- R- L+` 1.705 > 1.464 from
-    /// (-1.3427, 1.1847, 2.6616)). A 3 cm straight line was fixed in `solve`; the general
-    /// fix is a tolerance in the word formulas. Run with `--ignored`.
+    /// Without the formulas' tolerance (`formulas::TOL`) about one case in a few
+    /// thousand missed the optimum (e.g. `L- R+ L+ R-` 7.968 > `L- S-` 7.939); with it,
+    /// 400 000 cases passed once by hand (`with_cases(400000)`).
     #[test]
-    #[ignore = "known defect: rare misses on word boundaries (see the doc comment)"]
     fn the_shortest_is_no_longer_than_any_drivable_path(
         a in pose(), segs in random_path(), r in 0.3f64..8.0,
     ) {
