@@ -190,6 +190,20 @@ def main() -> int:
     print(f"motion-check step {step_m:.4f} m (fraction {args.resolution_m / extent:.5f})")
     for which, p in (("start", start), ("goal", goal)):
         print(f"{which} slack {lib.autopark_pose_slack(h, *p):.4f} m")
+    if Path(args.scenario).resolve() == (REPO / "scenarios/paper-single-space.toml").resolve():
+        # By hand for the Camry (width 1.82 m, rear overhang 1.10 m, 4.825 m long): at the
+        # start (y 4.2) its side is 4.2 - 0.91 - 2.5 = 0.79 m above the car parked in S3,
+        # less the 0.1 m margin; on the goal (y 1.41) its side is 1.41 - 0.91 = 0.50 m
+        # from the kerb (y 0), less 0.3 m, while both parked cars are 0.8375 m away.
+        # A pose in the middle of S1 overlaps the car parked there.
+        for what, got, want in (
+            ("start slack", lib.autopark_pose_slack(h, *start), 0.69),
+            ("goal slack", lib.autopark_pose_slack(h, *goal), 0.20),
+            ("pose in S1 free", lib.autopark_pose_free(h, 2.0, 1.25, 0.0), 0),
+        ):
+            if abs(got - want) > 1e-9:
+                print(f"{what} is {got}, by hand {want}", file=sys.stderr)
+                return 1
 
     def solve_once(seed: int, checker=None):
         """One seeded RRTConnect query from a fresh planner; returns (exact, seconds, checks, setup)."""
@@ -298,6 +312,10 @@ def main() -> int:
     for _ in range(reps):
         n_free = lib.autopark_count_free(h, flat, m)
     t_rust = (perf() - t) / (reps * m)
+    one_by_one = sum(lib.autopark_pose_free(h, s.getX(), s.getY(), s.getYaw()) for s in samples)
+    if one_by_one != n_free:
+        print(f"batch check {n_free} free, one by one {one_by_one}", file=sys.stderr)
+        return 1
     per_check_callback = max(t_isvalid - t_bounds, 0.0)
 
     # --- our hybrid A* on the same world, through the same library -------------------
