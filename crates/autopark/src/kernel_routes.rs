@@ -12,7 +12,7 @@ use crate::hybrid_astar::{self, HybridOptions};
 use crate::kernel::{ConnectEnd, Connection, Kernel, KernelError, LotRoute};
 use crate::optimiser::{Lead, RouteSpec, SpaceCache, Waypoint};
 use crate::scenario::Scenario;
-use crate::sim::RouteSource;
+use crate::sim::{ConnectScope, RouteSource};
 use crate::vehicle::Pose;
 use glam::DVec2;
 use std::collections::{BTreeMap, BTreeSet};
@@ -35,6 +35,8 @@ pub const CONNECT_GOAL_EXPANSIONS: usize = 6_000;
 /// The lot's Petri net kernel, kept in step with the run's occupancy.
 pub struct KernelRoutes {
     kernel: Kernel,
+    /// Free spaces the last [`RouteSource::routes`] found no route to.
+    unreachable: Vec<String>,
     applied: BTreeSet<String>,
     half: DVec2,
 }
@@ -53,6 +55,7 @@ impl KernelRoutes {
             .collect();
         Ok(KernelRoutes {
             kernel,
+            unreachable: Vec::new(),
             applied,
             half,
         })
@@ -106,16 +109,18 @@ impl KernelRoutes {
         !g.holds(pose) || dtheta.abs() > MAX_START_HEADING_RAD
     }
 
-    /// Free-space connections from `pose` (hybrid A* in `world`), for the free spaces
-    /// nearest by Reeds-Shepp length: to the best [`CONNECT_ENTRIES_PER_SPACE`] entries
-    /// of the space's ready-for-parking region (`caches`), else straight to its goal.
-    /// Each comes with the manoeuvre that follows it.
+    /// Free-space connections from `pose` (hybrid A* in `world`) to those of `spaces`
+    /// that are free, the [`CONNECT_MAX_SPACES`] nearest by Reeds-Shepp length: to the
+    /// best [`CONNECT_ENTRIES_PER_SPACE`] entries of the space's ready-for-parking region
+    /// (`caches`), else straight to its goal. Each comes with the manoeuvre that follows
+    /// it and the margins it was planned with when smaller than the scenario's.
     pub fn connections(
         &self,
         scenario: &Scenario,
         world: &World,
         caches: &[SpaceCache],
         pose: Pose,
+        spaces: &[String],
     ) -> Vec<(Connection, Option<crate::path::Path>, Option<Margins>)> {
         let v = &scenario.vehicle;
         let radius = 1.0 / v.kappa_max();
@@ -127,7 +132,7 @@ impl KernelRoutes {
         let mut targets: Vec<(f64, &crate::space::Space)> = scenario
             .spaces
             .iter()
-            .filter(|s| free.contains(&s.id))
+            .filter(|s| free.contains(&s.id) && spaces.contains(&s.id))
             .map(|s| (rs_len(pose, s.goal_pose(v)), s))
             .collect();
         targets.sort_by(|a, b| a.0.total_cmp(&b.0).then_with(|| a.1.id.cmp(&b.1.id)));
@@ -215,9 +220,17 @@ impl RouteSource for KernelRoutes {
         caches: &[SpaceCache],
         pose: Pose,
         occupied: &BTreeMap<String, bool>,
+        scope: ConnectScope,
     ) -> Vec<RouteSpec> {
         self.apply(occupied);
-        let found = self.connections(scenario, world, caches, pose);
+        let spaces = match scope {
+            ConnectScope::Unreachable => self.unreachable.clone(),
+            ConnectScope::All => self.kernel.free_spaces(),
+        };
+        if spaces.is_empty() {
+            return Vec::new();
+        }
+        let found = self.connections(scenario, world, caches, pose, &spaces);
         if found.is_empty() {
             return Vec::new();
         }
@@ -257,12 +270,21 @@ impl RouteSource for KernelRoutes {
     ) -> Vec<RouteSpec> {
         self.apply(occupied);
         match self.kernel.routes_from(pose) {
-            Ok(set) => set
-                .all_routes()
-                .into_iter()
-                .map(|r| self.to_spec(r))
-                .collect(),
-            Err(_) => Vec::new(),
+            Ok(set) => {
+                self.unreachable = set.unreachable.clone();
+                set.all_routes()
+                    .into_iter()
+                    .map(|r| self.to_spec(r))
+                    .collect()
+            }
+            Err(KernelError::NoFreeSpaceReachable { free, .. }) => {
+                self.unreachable = free;
+                Vec::new()
+            }
+            Err(_) => {
+                self.unreachable.clear();
+                Vec::new()
+            }
         }
     }
 

@@ -5,7 +5,7 @@
 //! validated once, with errors that name the file, the field, the value and the rule.
 
 use crate::geometry::{Margins, Obstacle, ObstacleKind, OrientedRect, Polygon, World};
-use crate::space::{Side, Space, SpaceKind};
+use crate::space::{Entry, Side, Space, SpaceKind};
 use crate::vehicle::{Pose, Vehicle};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
@@ -174,6 +174,10 @@ pub struct SpaceFile {
     /// a perpendicular bay is 90.
     #[serde(default)]
     pub angle_deg: Option<f64>,
+    /// How a bay is entered: `reverse` (default; the heading points out of the bay) or
+    /// `forward` (nose first; the heading points into the bay).
+    #[serde(default)]
+    pub entry: Option<Entry>,
 }
 
 fn default_len() -> f64 {
@@ -554,7 +558,15 @@ impl Scenario {
                     SpaceKind::Perpendicular => std::f64::consts::FRAC_PI_2,
                     SpaceKind::Angled => sf.angle_deg.unwrap_or(60.0).to_radians(),
                 },
+                entry: sf.entry.unwrap_or_default(),
             };
+            if sf.kind == SpaceKind::Parallel && sf.entry == Some(Entry::Forward) {
+                return Err(bad(
+                    f("entry"),
+                    "forward".to_string(),
+                    "a parallel space is entered in reverse; `forward` is for perpendicular and angled bays",
+                ));
+            }
             if let Some(a) = sf.angle_deg {
                 if sf.kind != SpaceKind::Angled {
                     return Err(bad(

@@ -216,6 +216,15 @@ pub struct SpaceRecord {
     pub occupied_at_s: Option<f64>,
 }
 
+/// Which free spaces [`RouteSource::connect_routes`] searches connections to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ConnectScope {
+    /// The free spaces the paper's routes do not reach.
+    Unreachable,
+    /// Any free space (the paper's routes gave no feasible plan).
+    All,
+}
+
 /// Where routes come from: the decision kernel (or a stand-in for tests).
 pub trait RouteSource {
     /// Routes from `pose` to every free space, given which spaces are occupied.
@@ -225,9 +234,10 @@ pub trait RouteSource {
         pose: Pose,
         occupied: &BTreeMap<String, bool>,
     ) -> Vec<RouteSpec>;
-    /// Routes through free-space connections (the kernel's `connect_k`), asked for when
-    /// the routes of [`routes`](Self::routes) give no feasible plan. `world` is the
-    /// world as it stands, `caches` the spaces' manoeuvres. None by default.
+    /// Routes through free-space connections (the kernel's `connect_k`): for the free
+    /// spaces the last [`routes`](Self::routes) could not reach, or, asked for when those
+    /// routes give no feasible plan, for any free space. `world` is the world as it
+    /// stands, `caches` the spaces' manoeuvres. None by default.
     fn connect_routes(
         &mut self,
         _scenario: &Scenario,
@@ -235,6 +245,7 @@ pub trait RouteSource {
         _caches: &[crate::optimiser::SpaceCache],
         _pose: Pose,
         _occupied: &BTreeMap<String, bool>,
+        _scope: ConnectScope,
     ) -> Vec<RouteSpec> {
         Vec::new()
     }
@@ -343,7 +354,15 @@ pub fn simulate_with_caches(
         }
         let world = world_of(&sc, &extra_obstacles);
         let t0 = std::time::Instant::now();
-        let routes = source.routes(&sc, pose, &occupied);
+        let mut routes = source.routes(&sc, pose, &occupied);
+        routes.extend(source.connect_routes(
+            &sc,
+            &world,
+            &caches,
+            pose,
+            &occupied,
+            ConnectScope::Unreachable,
+        ));
         let mut cfg = OptimiserConfig::from_scenario(&sc);
         cfg.seed = cfg.seed.wrapping_add(plans.len() as u64);
         let opt = Optimiser::new(&vehicle, &sc.margins, &world, &caches);
@@ -353,7 +372,8 @@ pub fn simulate_with_caches(
         let (routes, planned) = match first {
             Ok(p) => (routes, Ok(p)),
             Err(e) => {
-                let connected = source.connect_routes(&sc, &world, &caches, pose, &occupied);
+                let connected =
+                    source.connect_routes(&sc, &world, &caches, pose, &occupied, ConnectScope::All);
                 if connected.is_empty() {
                     (routes, Err(e))
                 } else {

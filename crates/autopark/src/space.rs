@@ -32,6 +32,21 @@ pub enum Side {
     Right,
 }
 
+/// How a car enters a bay (perpendicular or angled space). Parallel spaces are always
+/// entered in reverse by the paper's families.
+#[derive(
+    Debug, Clone, Copy, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum Entry {
+    /// Backed in: the parked car faces the aisle (the space's heading points out).
+    #[default]
+    Reverse,
+    /// Driven in nose first: the parked car faces away from the aisle (the space's
+    /// heading points into the bay).
+    Forward,
+}
+
 /// A parking space: a rectangle with the heading a parked car faces.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Space {
@@ -61,6 +76,9 @@ pub struct Space {
     /// aisle's direction, radians: 90 deg for a perpendicular bay. Zero for parallel spaces.
     #[serde(default)]
     pub bay_angle_rad: f64,
+    /// How a bay is entered; always [`Entry::Reverse`] for parallel spaces.
+    #[serde(default)]
+    pub entry: Entry,
 }
 
 impl Space {
@@ -77,7 +95,34 @@ impl Space {
     pub fn approach_heading_local(&self) -> f64 {
         match self.kind {
             SpaceKind::Parallel => 0.0,
-            SpaceKind::Perpendicular | SpaceKind::Angled => self.bay_angle_rad,
+            SpaceKind::Perpendicular | SpaceKind::Angled => match self.entry {
+                Entry::Reverse => self.bay_angle_rad,
+                // The design frame of a forward bay points out of the bay (see
+                // `design_frame`) while the parked car faces in (heading pi there): the
+                // car arrives turned by the bay angle from that.
+                Entry::Forward => crate::angle::wrap_pi(self.bay_angle_rad + std::f64::consts::PI),
+            },
+        }
+    }
+
+    /// Whether this is a bay entered nose first.
+    pub fn is_forward_bay(&self) -> bool {
+        self.kind != SpaceKind::Parallel && self.entry == Entry::Forward
+    }
+
+    /// The origin and axes of the design frame: the goal pose, or for a forward bay the
+    /// goal pose turned by pi, so that in every bay's frame +x points out of the bay
+    /// toward the aisle and the same closed forms describe entering it.
+    pub fn design_frame(&self, vehicle: &Vehicle) -> Pose {
+        let g = self.goal_pose(vehicle);
+        if self.is_forward_bay() {
+            Pose::new(
+                g.x,
+                g.y,
+                crate::angle::wrap_pi(g.theta + std::f64::consts::PI),
+            )
+        } else {
+            g
         }
     }
     /// The same heading in the world.
@@ -105,11 +150,11 @@ impl Space {
         } else {
             local
         };
-        l.to_world(&self.goal_pose(vehicle))
+        l.to_world(&self.design_frame(vehicle))
     }
     /// A world pose expressed in the space's design frame.
     pub fn world_to_local(&self, vehicle: &Vehicle, world: Pose) -> Pose {
-        let l = world.to_local(&self.goal_pose(vehicle));
+        let l = world.to_local(&self.design_frame(vehicle));
         if self.mirror_sign() < 0.0 {
             l.mirrored_y()
         } else {
@@ -142,7 +187,8 @@ impl Space {
                 (self.center + n * 0.5 * self.width_m, n)
             }
             SpaceKind::Perpendicular | SpaceKind::Angled => {
-                (self.center + u * 0.5 * self.length_m, u)
+                let out = if self.entry == Entry::Forward { -u } else { u };
+                (self.center + out * 0.5 * self.length_m, out)
             }
         }
     }

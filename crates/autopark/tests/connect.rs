@@ -7,7 +7,7 @@ use autopark::kernel::MoveKind;
 use autopark::kernel_routes::KernelRoutes;
 use autopark::optimiser::space_caches;
 use autopark::scenario::Scenario;
-use autopark::sim::{simulate, Outcome, RouteSource, SimOptions};
+use autopark::sim::{simulate, ConnectScope, Outcome, RouteSource, SimOptions};
 use autopark::vehicle::Pose;
 use std::collections::BTreeMap;
 
@@ -42,7 +42,14 @@ fn off_the_aisle_the_net_gets_connections_from_off() {
         !k.is_off_aisle(sc.start),
         "the scenario's start is on the aisle"
     );
-    let routes = k.connect_routes(&sc, &world, &caches, pose, &occupancy(&sc));
+    let routes = k.connect_routes(
+        &sc,
+        &world,
+        &caches,
+        pose,
+        &occupancy(&sc),
+        ConnectScope::All,
+    );
     assert!(!routes.is_empty());
     let net = k.kernel().lot().net();
     assert!(net.place_id("Off").is_some());
@@ -91,11 +98,18 @@ fn a_taken_space_gets_no_connection() {
     let world = sc.world();
     let mut k = KernelRoutes::new(&sc).unwrap();
     let pose = facing_away();
-    let all = k.connect_routes(&sc, &world, &caches, pose, &occupancy(&sc));
+    let all = k.connect_routes(
+        &sc,
+        &world,
+        &caches,
+        pose,
+        &occupancy(&sc),
+        ConnectScope::All,
+    );
     let taken = all.first().unwrap().space.clone();
     let mut occ = occupancy(&sc);
     occ.insert(taken.clone(), true);
-    let rest = k.connect_routes(&sc, &world, &caches, pose, &occ);
+    let rest = k.connect_routes(&sc, &world, &caches, pose, &occ, ConnectScope::All);
     assert!(
         rest.iter().all(|r| r.space != taken),
         "{taken} still offered"

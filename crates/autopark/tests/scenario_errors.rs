@@ -208,3 +208,21 @@ fn unknown_fields_and_wrong_types_are_parse_errors_with_lines() {
     let e = Scenario::load(std::path::Path::new("/nonexistent/x.toml")).unwrap_err();
     assert!(e.to_string().contains("/nonexistent/x.toml"));
 }
+
+#[test]
+fn forward_entry_is_only_for_bays() {
+    invalid(
+        &BASE.replace(
+            "center = [9.75, 1.25]",
+            "center = [9.75, 1.25]\nentry = \"forward\"",
+        ),
+        "spaces[1].entry",
+        "perpendicular and angled bays",
+    );
+    // An unknown entry is a parse error naming the line.
+    let e = err(&BASE.replace(
+        "center = [9.75, 1.25]",
+        "center = [9.75, 1.25]\nentry = \"sideways\"",
+    ));
+    assert!(e.to_string().contains("line"), "{e}");
+}
