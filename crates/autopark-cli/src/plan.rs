@@ -4,7 +4,7 @@
 use crate::drive::{car_outline, pe};
 use crate::plot::{bounds, draw_lot, init_font, size_for};
 use anyhow::{bail, Context, Result};
-use autopark::optimiser::{space_caches, GenerationRecord, Optimiser, OptimiserConfig, Plan};
+use autopark::optimiser::{space_caches, GenerationRecord, OptimiserConfig, Plan};
 use autopark::path::Gear;
 use autopark::scenario::Scenario;
 use autopark::sim::{SegmentRecord, VehicleRecord, WorldRecord};
@@ -119,15 +119,23 @@ pub fn run(args: Args) -> Result<()> {
         .map(|s| (s.id.clone(), s.occupied))
         .collect();
     let mut source = crate::run::route_source(&sc)?;
-    let routes = source.routes(&sc, sc.start, &occupied);
     let t0 = std::time::Instant::now();
     let caches = space_caches(&sc);
     let t_caches = t0.elapsed().as_secs_f64() * 1e3;
     let world = sc.world();
     let t1 = std::time::Instant::now();
-    let plan = Optimiser::new(&sc.vehicle, &sc.margins, &world, &caches)
-        .plan(sc.start, &routes, &cfg)
-        .with_context(|| format!("planning {}", args.scenario.display()))?;
+    // As the simulator plans: the kernel's routes, with hybrid A* connections where
+    // they cannot reach.
+    let (routes, planned) = autopark::sim::plan_from(
+        source.as_mut(),
+        &sc,
+        &world,
+        &caches,
+        sc.start,
+        &occupied,
+        &cfg,
+    );
+    let plan = planned.with_context(|| format!("planning {}", args.scenario.display()))?;
     let t_plan = t1.elapsed().as_secs_f64() * 1e3;
 
     std::fs::create_dir_all(&args.out)

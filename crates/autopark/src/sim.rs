@@ -354,34 +354,9 @@ pub fn simulate_with_caches(
         }
         let world = world_of(&sc, &extra_obstacles);
         let t0 = std::time::Instant::now();
-        let mut routes = source.routes(&sc, pose, &occupied);
-        routes.extend(source.connect_routes(
-            &sc,
-            &world,
-            &caches,
-            pose,
-            &occupied,
-            ConnectScope::Unreachable,
-        ));
         let mut cfg = OptimiserConfig::from_scenario(&sc);
         cfg.seed = cfg.seed.wrapping_add(plans.len() as u64);
-        let opt = Optimiser::new(&vehicle, &sc.margins, &world, &caches);
-        // The paper's routes first; where none gives a feasible path (the car off the
-        // aisle, facing the wrong way, part-way into a space), free-space connections.
-        let first = opt.plan(pose, &routes, &cfg);
-        let (routes, planned) = match first {
-            Ok(p) => (routes, Ok(p)),
-            Err(e) => {
-                let connected =
-                    source.connect_routes(&sc, &world, &caches, pose, &occupied, ConnectScope::All);
-                if connected.is_empty() {
-                    (routes, Err(e))
-                } else {
-                    let p = opt.plan(pose, &connected, &cfg);
-                    (connected, p)
-                }
-            }
-        };
+        let (routes, planned) = plan_from(source, &sc, &world, &caches, pose, &occupied, &cfg);
         let plan: Plan = match planned {
             Ok(p) => p,
             Err(e) => {
@@ -666,6 +641,44 @@ pub fn simulate_with_caches(
         markings,
         steps,
         wall_ms: wall.elapsed().as_secs_f64() * 1e3,
+    }
+}
+
+/// Plans from `pose` as the simulator does: over the source's routes plus connections to
+/// the free spaces they do not reach; when none of those gives a feasible path (the car
+/// off the aisle, facing away, part-way into a space), over connections to any free
+/// space. Returns the routes the plan was chosen from, and the plan.
+pub fn plan_from(
+    source: &mut dyn RouteSource,
+    scenario: &Scenario,
+    world: &World,
+    caches: &[crate::optimiser::SpaceCache],
+    pose: Pose,
+    occupied: &BTreeMap<String, bool>,
+    cfg: &OptimiserConfig,
+) -> (Vec<RouteSpec>, Result<Plan, crate::optimiser::PlanError>) {
+    let mut routes = source.routes(scenario, pose, occupied);
+    routes.extend(source.connect_routes(
+        scenario,
+        world,
+        caches,
+        pose,
+        occupied,
+        ConnectScope::Unreachable,
+    ));
+    let opt = Optimiser::new(&scenario.vehicle, &scenario.margins, world, caches);
+    match opt.plan(pose, &routes, cfg) {
+        Ok(p) => (routes, Ok(p)),
+        Err(e) => {
+            let connected =
+                source.connect_routes(scenario, world, caches, pose, occupied, ConnectScope::All);
+            if connected.is_empty() {
+                (routes, Err(e))
+            } else {
+                let p = opt.plan(pose, &connected, cfg);
+                (connected, p)
+            }
+        }
     }
 }
 
