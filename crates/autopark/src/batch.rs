@@ -498,7 +498,7 @@ impl BatchRow {
             collisions: r.collisions,
             final_error_m: r.final_error_m,
             final_error_deg: r.final_error_deg,
-            plan_ms: r.plans.iter().map(|p| p.plan_ms).sum(),
+            plan_ms: r.plans.iter().fold(0.0, |a, p| a + p.plan_ms),
         }
     }
 }

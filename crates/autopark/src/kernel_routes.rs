@@ -181,7 +181,15 @@ impl KernelRoutes {
                     .then_with(|| a.1 .0.x.total_cmp(&b.1 .0.x))
             });
             let mut found = None;
-            for (_, (entry, manoeuvre)) in entries.into_iter().take(CONNECT_ENTRIES_PER_SPACE) {
+            // The caches' manoeuvres were checked against the space's neighbours only; an
+            // entry counts when its manoeuvre is clear in the world as it stands.
+            let usable = entries
+                .into_iter()
+                .filter(|(_, (_, m))| {
+                    crate::geometry::check_path(v, world, &scenario.margins, m).is_ok()
+                })
+                .take(CONNECT_ENTRIES_PER_SPACE);
+            for (_, (entry, manoeuvre)) in usable {
                 if let Ok(p) = hybrid_astar::plan(world, v, &margins, pose, *entry, &entry_opts) {
                     found = Some((ConnectEnd::Ready, p.path, Some(manoeuvre.clone())));
                     break;

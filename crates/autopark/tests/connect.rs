@@ -169,3 +169,32 @@ fn across_the_aisle_and_part_way_out_of_a_space_park_too() {
         assert!(r.final_error_m <= 0.1 && r.final_error_deg <= 2.0);
     }
 }
+
+/// Regression (batch seed 0, runs 44 and 59): only S2 free, or only S5-S7; the caches'
+/// manoeuvres were checked against each space's neighbours, not the row across the aisle,
+/// and a connection ending at such an entry was offered although its manoeuvre touched a
+/// car across the aisle, so the plan failed. Entries are now checked in the world as it
+/// stands.
+#[test]
+fn connections_end_only_at_entries_clear_in_the_world_as_it_stands() {
+    use autopark::batch::{run_one, BatchConfig, CacheStore, CacheStrategy};
+    let base = load("paper-lot.toml");
+    let cfg = BatchConfig {
+        runs: 100,
+        seed: 0,
+        noise: Default::default(),
+        random_start: true,
+        random_occupancy: Some(0.5),
+        events_rate: 0.3,
+        cache: CacheStrategy::default(),
+        time_limit_s: None,
+    };
+    let kernel = autopark::kernel::Kernel::new(&base).ok();
+    let store = CacheStore::new(&base, CacheStrategy::default());
+    let ctrl = TwoStageController::paper_unoptimised();
+    for index in [44, 59] {
+        let row = run_one(&base, &cfg, index, &ctrl, &store, kernel.as_ref());
+        assert_eq!(row.outcome, Outcome::Parked, "run {index}: {}", row.reason);
+        assert_eq!(row.collisions, 0);
+    }
+}
