@@ -13,7 +13,7 @@
 
 use crate::connect::{join, join_from_any};
 use crate::geometry::{check_path, Margins, Polygon, World};
-use crate::path::Path;
+use crate::path::{Path, Segment};
 use crate::regions::{world_for_space, Grid, Manoeuvre};
 use crate::scenario::{Family, Scenario};
 use crate::space::Space;
@@ -237,6 +237,18 @@ impl SpaceCache {
     }
 }
 
+/// Pieces of decoded paths shared between the chromosomes of one plan. A leg depends
+/// only on its two end points and a manoeuvre's re-check only on its entry, and a
+/// converging population repeats those far more often than whole genomes: the GA decodes
+/// about a thousand chromosomes per plan, most of which share their legs.
+#[derive(Default)]
+struct DecodeMemo {
+    legs: std::sync::Mutex<LegTable>,
+    manoeuvres: std::sync::Mutex<std::collections::HashMap<(usize, usize), Result<(), Infeasible>>>,
+}
+
+type LegTable = std::collections::HashMap<([u64; 6], usize), Result<Vec<Segment>, Infeasible>>;
+
 /// Plans with the GA over the routes offered.
 pub struct Optimiser<'a> {
     vehicle: Vehicle,
@@ -309,7 +321,77 @@ impl<'a> Optimiser<'a> {
         routes: &[RouteSpec],
         values: &[f64],
     ) -> Result<(usize, Path), Infeasible> {
-        self.decode_with(start, routes, values, None)
+        self.decode_with(start, routes, values, None, None)
+    }
+
+    /// Leg `leg` of an approach, from `from` to `to`, joined (a start-slope quintic for
+    /// the first leg) and checked against the world; looked up in `memo` first.
+    fn leg(
+        &self,
+        from: Pose,
+        to: Pose,
+        leg: usize,
+        memo: Option<&DecodeMemo>,
+    ) -> Result<Vec<Segment>, Infeasible> {
+        let key = (
+            [
+                from.x.to_bits(),
+                from.y.to_bits(),
+                from.theta.to_bits(),
+                to.x.to_bits(),
+                to.y.to_bits(),
+                to.theta.to_bits(),
+            ],
+            leg,
+        );
+        if let Some(hit) = memo
+            .and_then(|m| m.legs.lock().ok())
+            .and_then(|m| m.get(&key).cloned())
+        {
+            return hit;
+        }
+        let k = self.vehicle.kappa_max();
+        let joined = if leg == 0 {
+            join_from_any(from, to, k)
+        } else {
+            join(from, to, k)
+        };
+        let out = joined
+            .map_err(|e| Infeasible::Join {
+                leg,
+                reason: e.to_string(),
+            })
+            .and_then(|segs| {
+                let path = Path { segments: segs };
+                self.check(&path).map(|p| p.segments)
+            });
+        if let Some(mut m) = memo.and_then(|m| m.legs.lock().ok()) {
+            m.insert(key, out.clone());
+        }
+        out
+    }
+
+    /// Whether entry `pick` of cache `cache_index` (its manoeuvre) keeps the margins in
+    /// the world as it stands; looked up in `memo` first.
+    fn manoeuvre_clear(
+        &self,
+        cache_index: usize,
+        pick: usize,
+        manoeuvre: &Path,
+        memo: Option<&DecodeMemo>,
+    ) -> Result<(), Infeasible> {
+        let key = (cache_index, pick);
+        if let Some(hit) = memo
+            .and_then(|m| m.manoeuvres.lock().ok())
+            .and_then(|m| m.get(&key).cloned())
+        {
+            return hit;
+        }
+        let out = self.check(manoeuvre).map(|_| ());
+        if let Some(mut m) = memo.and_then(|m| m.manoeuvres.lock().ok()) {
+            m.insert(key, out.clone());
+        }
+        out
     }
 
     /// [`decode`](Self::decode), with the routes' leads checked beforehand
@@ -321,6 +403,7 @@ impl<'a> Optimiser<'a> {
         routes: &[RouteSpec],
         values: &[f64],
         leads: Option<&[Option<Result<Path, Infeasible>>]>,
+        memo: Option<&DecodeMemo>,
     ) -> Result<(usize, Path), Infeasible> {
         let route_index =
             (values.first().copied().unwrap_or(0.0) as usize).min(routes.len().saturating_sub(1));
@@ -360,33 +443,43 @@ impl<'a> Optimiser<'a> {
             points.push(Pose::new(dx, dy, 0.0).to_world(&w.center));
         }
         points.push(*rfp);
-        let k = self.vehicle.kappa_max();
         let mut segments = Vec::new();
         for (leg, pair) in points.windows(2).enumerate() {
-            let joined = if leg == 0 {
-                join_from_any(pair[0], pair[1], k)
-            } else {
-                join(pair[0], pair[1], k)
-            };
-            let segs = joined.map_err(|e| Infeasible::Join {
-                leg,
-                reason: e.to_string(),
+            let base = segments.len();
+            let segs = self.leg(pair[0], pair[1], leg, memo).map_err(|e| match e {
+                Infeasible::Collision {
+                    segment,
+                    at,
+                    obstacle,
+                } => Infeasible::Collision {
+                    segment: segment + base,
+                    at,
+                    obstacle,
+                },
+                other => other,
             })?;
             segments.extend(segs);
         }
         let mut path = Path::new(segments);
         let approach_segments = path.segments.len();
+        // The cached manoeuvre was checked against the space's own world; it is checked
+        // again when an obstacle appeared since.
+        if self.recheck.get(cache_index).copied().unwrap_or(true) {
+            self.manoeuvre_clear(cache_index, pick, manoeuvre, memo)
+                .map_err(|e| match e {
+                    Infeasible::Collision {
+                        segment,
+                        at,
+                        obstacle,
+                    } => Infeasible::Collision {
+                        segment: segment + approach_segments,
+                        at,
+                        obstacle,
+                    },
+                    other => other,
+                })?;
+        }
         path.extend(manoeuvre.clone());
-        // The approach against the world as it stands now; the cached manoeuvre too when
-        // an obstacle appeared since it was checked.
-        let to_check = if self.recheck.get(cache_index).copied().unwrap_or(true) {
-            path.clone()
-        } else {
-            Path {
-                segments: path.segments[..approach_segments].to_vec(),
-            }
-        };
-        self.check(&to_check)?;
         Ok((route_index, crate::arcs::merge_runs(path)))
     }
 
@@ -467,6 +560,7 @@ impl<'a> Optimiser<'a> {
             .iter()
             .map(|r| r.lead.as_ref().map(|l| self.check_lead(l)))
             .collect();
+        let pieces = DecodeMemo::default();
         type Raw = Result<(usize, Objectives), Infeasible>;
         let memo: std::sync::Mutex<std::collections::HashMap<Vec<bool>, Raw>> = Default::default();
         let out = ga
@@ -479,7 +573,7 @@ impl<'a> Optimiser<'a> {
                     }
                     let values = decode_values(g);
                     let raw = self
-                        .decode_with(start, routes, &values, Some(&leads))
+                        .decode_with(start, routes, &values, Some(&leads), Some(&pieces))
                         .map(|(i, p)| (i, self.objectives(&p)));
                     if let Ok(mut m) = memo.lock() {
                         m.insert(g.clone(), raw.clone());
@@ -519,7 +613,7 @@ impl<'a> Optimiser<'a> {
             })
             .collect();
         let values = decode_values(&out.best.genome);
-        match self.decode_with(start, routes, &values, Some(&leads)) {
+        match self.decode_with(start, routes, &values, Some(&leads), Some(&pieces)) {
             Ok((route_index, path)) => {
                 let route = routes.get(route_index).ok_or(PlanError::NoRoutes)?;
                 Ok(Plan {
