@@ -548,6 +548,7 @@ pub fn simulate_with_caches(
             reason = format!("simulated time exceeded {} s", opts.max_time_s);
         } else if run.reached {
             outcome = Outcome::Parked;
+            reason.clear();
             events.push(EventRecord {
                 t,
                 kind: "parked".into(),
@@ -559,6 +560,20 @@ pub fn simulate_with_caches(
                 run.final_distance_m,
                 run.final_heading_error_rad.to_degrees()
             );
+            // From where it stopped the car plans again (the kernel connects it to the
+            // goal when no paper move starts there), while re-plans remain.
+            if plans.len() <= opts.max_replans {
+                events.push(EventRecord {
+                    t,
+                    kind: "stop".into(),
+                    detail: format!("{reason}: planning again from here"),
+                });
+                markings.push(MarkingRecord {
+                    t,
+                    tokens: source.marking(&sc, pose, &occupied),
+                });
+                continue 'plans;
+            }
             events.push(EventRecord {
                 t,
                 kind: "failed".into(),

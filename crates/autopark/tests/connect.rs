@@ -170,7 +170,7 @@ fn across_the_aisle_and_part_way_out_of_a_space_park_too() {
     }
 }
 
-/// Regression (batch seed 0, runs 44 and 59): only S2 free, or only S5-S7; the caches'
+/// Regressions from batches (seed 0). Runs 44 and 59: only S2 free, or only S5-S7; the caches'
 /// manoeuvres were checked against each space's neighbours, not the row across the aisle,
 /// and a connection ending at such an entry was offered although its manoeuvre touched a
 /// car across the aisle, so the plan failed. Entries are now checked in the world as it
@@ -197,4 +197,11 @@ fn connections_end_only_at_entries_clear_in_the_world_as_it_stands() {
         assert_eq!(row.outcome, Outcome::Parked, "run {index}: {}", row.reason);
         assert_eq!(row.collisions, 0);
     }
+    // Run 9554 of the 10000-run batch: tracking into S2 stopped 0.232 m from the goal.
+    // The car now plans again from there (connect_S2 -> park_S2) and parks.
+    let row = run_one(&base, &cfg, 9554, &ctrl, &store, kernel.as_ref());
+    assert_eq!(row.outcome, Outcome::Parked, "{}", row.reason);
+    assert!(row.reason.is_empty());
+    assert_eq!((row.replans, row.collisions), (1, 0));
+    assert!(row.final_error_m <= 0.1);
 }

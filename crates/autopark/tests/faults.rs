@@ -121,14 +121,26 @@ fn rate_limited(rate_deg_s: f64) -> RunRecord {
 }
 
 /// At 180 deg/s the wheels lag the arcs family's full-lock switches only a little: no
-/// contact, though the car may end outside the parking tolerance (then `failed`, with
-/// the distance and angle in the reason).
+/// contact, though the car may end outside the parking tolerance. It then plans again
+/// from where it stopped; if every re-plan also ends outside, it gives up (`failed`,
+/// with the count in the reason).
 #[test]
 fn steering_noise_and_a_fast_rate_limit_cause_no_contact() {
     let r = rate_limited(180.0);
     safe_end(&r);
     if r.outcome == Outcome::Failed {
-        assert!(r.reason.contains("outside tolerance"), "{}", r.reason);
+        assert!(
+            r.reason.contains("outside tolerance") || r.reason.starts_with("gave up after"),
+            "{}",
+            r.reason
+        );
+        assert!(
+            r.events
+                .iter()
+                .any(|e| e.detail.contains("outside tolerance")),
+            "{:?}",
+            r.events
+        );
     }
 }
 
