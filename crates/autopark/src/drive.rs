@@ -149,6 +149,9 @@ pub fn track_path_ff_with(
     })
 }
 
+/// Arc length before a segment's end from which crossing its end line ends the segment.
+const END_ZONE_M: f64 = 1.0;
+
 #[allow(clippy::too_many_arguments)]
 fn track_segment(
     ctrl: &mut TwoStageController,
@@ -181,7 +184,11 @@ fn track_segment(
         let remaining = (-along).max(0.0);
         let v_mag = opts.drive.speed_at(cruise, remaining);
         let ds = v_mag * opts.drive.dt_secs;
-        if along + 0.5 * ds >= 0.0 {
+        // The end line decides only near the end of the segment: a run that turns by
+        // more than half a circle (hybrid A* and Reeds-Shepp runs can) starts beyond its
+        // own end line, and was cut before its first step (found on a TPCAP variant).
+        let near_end = s_car >= len - END_ZONE_M.max(2.0 * look);
+        if near_end && along + 0.5 * ds >= 0.0 {
             break;
         }
         let p_ref = reference_at(s_car);
@@ -243,4 +250,47 @@ fn track_segment(
         max_deviation_m: max_dev,
         correction: false,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::path::{Gear, Segment};
+
+    /// A run that turns by more than half a circle starts beyond its own end line; it
+    /// is still driven to its end (before the fix it ended at once, and the next run
+    /// was tracked from the wrong place: 445 m driven on a TPCAP variant).
+    #[test]
+    fn a_run_turning_more_than_half_a_circle_is_driven_to_its_end() {
+        let car = Vehicle::camry();
+        let start = Pose::new(0.0, 0.0, 0.3);
+        for gear in [Gear::Forward, Gear::Reverse] {
+            let turn = 200f64.to_radians();
+            let r = car.min_turn_radius();
+            let seg = Segment::arc(start, car.kappa_max(), r * turn, gear, 0.05);
+            let end = seg.end().unwrap();
+            // The start lies beyond the end line, in the direction of travel.
+            assert!(gear.sign() * start.to_local(&end).x > 0.0);
+            let mut ctrl = TwoStageController::paper_unoptimised();
+            let path = Path::new(vec![seg]);
+            let run =
+                track_path_ff(&mut ctrl, &car, start, &path, &TrackOptions::default()).unwrap();
+            let driven: f64 = run
+                .segments
+                .iter()
+                .flat_map(|s| s.steps.windows(2))
+                .map(|w| (w[1].pose.position() - w[0].pose.position()).length())
+                .sum();
+            assert!(
+                (driven - r * turn).abs() < 0.3,
+                "{gear:?}: drove {driven:.2} m of {:.2} m",
+                r * turn
+            );
+            assert!(
+                run.final_distance_m < 0.1,
+                "{gear:?}: {}",
+                run.final_distance_m
+            );
+        }
+    }
 }
