@@ -97,3 +97,46 @@ fn shipped_cases_park_without_contact() {
         );
     }
 }
+
+/// Start variants of the shipped cases (the goal and obstacles unchanged). Both were
+/// found by a robustness sweep (`docs/dev-tpcap.md`): their plans hold a gear run that
+/// turns by more than half a circle, which starts beyond its own end line; the tracker
+/// ended it at once and then chased the next run (445 m driven, 6346 steps in contact
+/// for the first). Both now park without contact.
+#[test]
+fn runs_turning_more_than_half_a_circle_are_driven() {
+    let car = tpcap_vehicle();
+    for (name, text, start) in [
+        (
+            "Case1 variant",
+            CASE1,
+            "-18.062275223364168,-11.724580737979974,-2.0692926953646844",
+        ),
+        (
+            "Case3 variant",
+            CASE3,
+            "-4.161667533925513,0.732118096377008,1.300897853162806",
+        ),
+    ] {
+        let rest: Vec<&str> = text.trim().split(',').skip(3).collect();
+        let varied = format!("{start},{}", rest.join(","));
+        let case = parse(name, &varied).expect("parses");
+        let mut ctrl = TwoStageController::paper_unoptimised();
+        let s = solve(&case, &car, &mut ctrl, &SolveOptions::default())
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(s.contacts, 0, "{name}");
+        assert_eq!(s.record.outcome, autopark::sim::Outcome::Parked, "{name}");
+        let driven: f64 = s
+            .track
+            .steps()
+            .collect::<Vec<_>>()
+            .windows(2)
+            .map(|w| (w[1].pose.position() - w[0].pose.position()).length())
+            .sum();
+        assert!(
+            driven < 1.5 * s.plan.path.length_m() + 2.0,
+            "{name}: drove {driven:.1} m for a {:.1} m plan",
+            s.plan.path.length_m()
+        );
+    }
+}
