@@ -205,3 +205,40 @@ fn connections_end_only_at_entries_clear_in_the_world_as_it_stands() {
     assert_eq!((row.replans, row.collisions), (1, 0));
     assert!(row.final_error_m <= 0.1);
 }
+
+/// Starts anywhere in paper-lot with any heading (inside free spaces, across the aisle,
+/// facing a wall), seeded; each clear of the margins. Every one parks without contact:
+/// where no paper move starts, the kernel connects. 40 here; 300 of the same generator
+/// (and 300 with starts in the aisle only) parked by hand in release, 0 contact steps.
+#[test]
+fn starts_anywhere_with_any_heading_park_without_contact() {
+    use rand::{RngExt, SeedableRng};
+    let base = load("paper-lot.toml");
+    let caches = space_caches(&base);
+    let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(3);
+    let mut n = 0;
+    while n < 40 {
+        let mut sc = base.clone();
+        sc.start = Pose::new(
+            rng.random_range(-6.0..32.0),
+            rng.random_range(0.5..10.5),
+            rng.random_range(-3.14..3.14),
+        );
+        let fp = autopark::geometry::OrientedRect::footprint(&sc.vehicle, sc.start);
+        if !sc.world().is_clear(&fp, &sc.margins) {
+            continue;
+        }
+        n += 1;
+        let mut ctrl = TwoStageController::paper_unoptimised();
+        let mut k = KernelRoutes::new(&sc).unwrap();
+        let r = autopark::sim::simulate_with_caches(
+            &sc,
+            &mut ctrl,
+            &mut k,
+            &SimOptions::from_scenario(&sc),
+            caches.clone(),
+        );
+        assert_eq!(r.outcome, Outcome::Parked, "{:?}: {}", sc.start, r.reason);
+        assert_eq!(r.collisions, 0, "{:?}", sc.start);
+    }
+}
