@@ -222,7 +222,7 @@ fn starts_anywhere_with_any_heading_park_without_contact() {
         sc.start = Pose::new(
             rng.random_range(-6.0..32.0),
             rng.random_range(0.5..10.5),
-            rng.random_range(-3.14..3.14),
+            rng.random_range(-std::f64::consts::PI..std::f64::consts::PI),
         );
         let fp = autopark::geometry::OrientedRect::footprint(&sc.vehicle, sc.start);
         if !sc.world().is_clear(&fp, &sc.margins) {
