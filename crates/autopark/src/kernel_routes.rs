@@ -31,6 +31,9 @@ pub const CONNECT_ENTRIES_PER_SPACE: usize = 3;
 pub const CONNECT_ENTRY_EXPANSIONS: usize = 1_500;
 /// Expansion budget of a search straight to a space's goal pose.
 pub const CONNECT_GOAL_EXPANSIONS: usize = 6_000;
+/// Slack over the margins below which a start counts as breaking them (hybrid A*
+/// refuses a start within 1e-4 m), metres.
+const START_SLACK_M: f64 = 1e-3;
 
 /// The lot's Petri net kernel, kept in step with the run's occupancy.
 pub struct KernelRoutes {
@@ -154,11 +157,15 @@ impl KernelRoutes {
                 .clamp(0.0, 0.5)
         };
         // A car stopped closer than the margins to something (a re-plan part-way into a
-        // space) is planned with margins capped at half its clearance.
-        let start_clear = world
-            .slack(&OrientedRect::footprint(v, pose), &Margins::ZERO)
-            .slack_m;
-        let margins = scenario.margins.capped(0.5 * start_clear.max(0.0));
+        // space) is planned with margins capped at half its clearance; any other keeps
+        // the scenario's margins.
+        let footprint = OrientedRect::footprint(v, pose);
+        let margins = if world.slack(&footprint, &scenario.margins).slack_m > START_SLACK_M {
+            scenario.margins
+        } else {
+            let clear = world.slack(&footprint, &Margins::ZERO).slack_m;
+            scenario.margins.capped(0.5 * clear.max(0.0))
+        };
         let reduced = (margins != scenario.margins).then_some(margins);
         let mut out = Vec::new();
         for (_, space) in targets.into_iter().take(CONNECT_MAX_SPACES) {

@@ -242,3 +242,33 @@ fn starts_anywhere_with_any_heading_park_without_contact() {
         assert_eq!(r.collisions, 0, "{:?}", sc.start);
     }
 }
+
+/// Margins: a start clear of the scenario's margins keeps them; a start closer than
+/// them to something (here 0.2 m from the kerb, whose margin is 0.3 m) is planned with
+/// margins capped at half its clearance, and the route says so.
+#[test]
+fn only_a_start_inside_the_margins_gets_smaller_ones() {
+    let sc = load("paper-lot.toml");
+    let caches = space_caches(&sc);
+    let world = sc.world();
+    let k = KernelRoutes::new(&sc).unwrap();
+    let free = k.kernel().free_spaces();
+    let wide = k.connections(&sc, &world, &caches, facing_away(), &free);
+    assert!(!wide.is_empty());
+    assert!(wide.iter().all(|(_, _, m)| m.is_none()));
+    // S4's goal moved toward the kerb until the footprint is 0.2 m from it.
+    let goal = sc.space("S4").unwrap().goal_pose(&sc.vehicle);
+    let fp = autopark::geometry::OrientedRect::footprint(&sc.vehicle, goal);
+    let to_kerb = world
+        .slack(&fp, &autopark::geometry::Margins::ZERO)
+        .distance_m;
+    let near = Pose::new(goal.x, goal.y - (to_kerb - 0.2), goal.theta);
+    let tight = k.connections(&sc, &world, &caches, near, &free);
+    assert!(!tight.is_empty(), "no connection from {near:?}");
+    for (c, _, m) in &tight {
+        let m = m.expect("smaller margins");
+        assert!((m.kerb_m - 0.1).abs() < 1e-6, "{m:?}");
+        assert!(m.parked_car_m <= sc.margins.parked_car_m);
+        assert!(check_path(&sc.vehicle, &world, &m, &c.path).is_ok());
+    }
+}
