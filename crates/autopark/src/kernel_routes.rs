@@ -100,9 +100,7 @@ impl KernelRoutes {
             lead: None,
         }
     }
-}
 
-impl KernelRoutes {
     /// Whether no paper move can start at `pose`: the footprint centre outside the
     /// aisle band, or the heading further from the aisle's than a first leg bends
     /// ([`MAX_START_HEADING_RAD`]).

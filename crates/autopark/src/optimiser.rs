@@ -169,6 +169,25 @@ pub enum PlanError {
     Ga(String),
 }
 
+impl Infeasible {
+    /// The same reason for a piece checked on its own that starts after `offset`
+    /// segments of the whole path: a collision's segment index is shifted.
+    fn after_segments(self, offset: usize) -> Infeasible {
+        match self {
+            Infeasible::Collision {
+                segment,
+                at,
+                obstacle,
+            } => Infeasible::Collision {
+                segment: segment + offset,
+                at,
+                obstacle,
+            },
+            other => other,
+        }
+    }
+}
+
 /// GA settings of the optimiser.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct OptimiserConfig {
@@ -363,7 +382,7 @@ impl<'a> Optimiser<'a> {
             })
             .and_then(|segs| {
                 let path = Path { segments: segs };
-                self.check(&path).map(|p| p.segments)
+                self.check(&path).map(|()| path.segments)
             });
         if let Some(mut m) = memo.and_then(|m| m.legs.lock().ok()) {
             m.insert(key, out.clone());
@@ -387,7 +406,7 @@ impl<'a> Optimiser<'a> {
         {
             return hit;
         }
-        let out = self.check(manoeuvre).map(|_| ());
+        let out = self.check(manoeuvre);
         if let Some(mut m) = memo.and_then(|m| m.manoeuvres.lock().ok()) {
             m.insert(key, out.clone());
         }
@@ -446,18 +465,9 @@ impl<'a> Optimiser<'a> {
         let mut segments = Vec::new();
         for (leg, pair) in points.windows(2).enumerate() {
             let base = segments.len();
-            let segs = self.leg(pair[0], pair[1], leg, memo).map_err(|e| match e {
-                Infeasible::Collision {
-                    segment,
-                    at,
-                    obstacle,
-                } => Infeasible::Collision {
-                    segment: segment + base,
-                    at,
-                    obstacle,
-                },
-                other => other,
-            })?;
+            let segs = self
+                .leg(pair[0], pair[1], leg, memo)
+                .map_err(|e| e.after_segments(base))?;
             segments.extend(segs);
         }
         let mut path = Path::new(segments);
@@ -466,18 +476,7 @@ impl<'a> Optimiser<'a> {
         // again when an obstacle appeared since.
         if self.recheck.get(cache_index).copied().unwrap_or(true) {
             self.manoeuvre_clear(cache_index, pick, manoeuvre, memo)
-                .map_err(|e| match e {
-                    Infeasible::Collision {
-                        segment,
-                        at,
-                        obstacle,
-                    } => Infeasible::Collision {
-                        segment: segment + approach_segments,
-                        at,
-                        obstacle,
-                    },
-                    other => other,
-                })?;
+                .map_err(|e| e.after_segments(approach_segments))?;
         }
         path.extend(manoeuvre.clone());
         Ok((route_index, crate::arcs::merge_runs(path)))
@@ -486,16 +485,17 @@ impl<'a> Optimiser<'a> {
     /// A lead's whole path, checked with the lead's margins where they are smaller.
     fn check_lead(&self, lead: &Lead) -> Result<Path, Infeasible> {
         let m = lead.margins.map_or(self.margins, |l| l.min(&self.margins));
-        self.check_with(&lead.full_path(), &m)
+        let path = lead.full_path();
+        self.check_with(&path, &m).map(|()| path)
     }
 
-    /// `path` itself when it keeps the margins in the world as it stands, else where
-    /// it does not.
-    fn check(&self, path: &Path) -> Result<Path, Infeasible> {
+    /// Whether `path` stays within kappa_max and keeps the margins in the world as it
+    /// stands; if not, where it does not.
+    fn check(&self, path: &Path) -> Result<(), Infeasible> {
         self.check_with(path, &self.margins)
     }
 
-    fn check_with(&self, path: &Path, margins: &Margins) -> Result<Path, Infeasible> {
+    fn check_with(&self, path: &Path, margins: &Margins) -> Result<(), Infeasible> {
         if path.max_abs_kappa() > self.vehicle.kappa_max() + 1e-9 {
             return Err(Infeasible::Join {
                 leg: 0,
@@ -507,7 +507,7 @@ impl<'a> Optimiser<'a> {
             });
         }
         match check_path(&self.vehicle, self.world, margins, path) {
-            Ok(_) => Ok(path.clone()),
+            Ok(_) => Ok(()),
             Err(c) => Err(Infeasible::Collision {
                 segment: c.segment,
                 at: [c.pose.x, c.pose.y],

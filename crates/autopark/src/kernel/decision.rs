@@ -302,16 +302,21 @@ impl Kernel {
     /// that cell's index.
     pub fn place_car(&mut self, pose: Pose) -> Option<usize> {
         let cell = self.locate(pose)?;
-        let free: Vec<bool> = self
-            .lot
-            .spaces()
-            .iter()
-            .map(|s| self.marking.tokens(s.free) > 0)
-            .collect();
+        let free = self.free_flags();
         self.marking = self
             .lot
             .marking(cell, |k| free.get(k).copied().unwrap_or(false));
         Some(cell)
+    }
+
+    /// Per space of the lot, whether its `Free` place holds a token now (the base net
+    /// and a connected one share those places).
+    fn free_flags(&self) -> Vec<bool> {
+        self.base
+            .spaces()
+            .iter()
+            .map(|s| self.marking.tokens(s.free) > 0)
+            .collect()
     }
 
     /// Space `id` is taken: its `Free` token goes, and with it every route to it.
@@ -366,12 +371,7 @@ impl Kernel {
         off_aisle: bool,
         connections: &[Connection],
     ) -> Result<(), KernelError> {
-        let free: Vec<bool> = self
-            .base
-            .spaces()
-            .iter()
-            .map(|s| self.marking.tokens(s.free) > 0)
-            .collect();
+        let free = self.free_flags();
         let is_free = |k: usize| free.get(k).copied().unwrap_or(false);
         let cell = if off_aisle { None } else { self.locate(pose) };
         let lot = self.base.with_connections(cell, connections)?;
@@ -394,12 +394,7 @@ impl Kernel {
         {
             return;
         }
-        let free: Vec<bool> = self
-            .base
-            .spaces()
-            .iter()
-            .map(|s| self.marking.tokens(s.free) > 0)
-            .collect();
+        let free = self.free_flags();
         self.lot = self.base.clone();
         self.marking = self
             .lot
