@@ -4,10 +4,10 @@
 use crate::plot::init_font;
 use crate::run::load_controller;
 use anyhow::{bail, Context, Result};
-use autopark::batch::{
+use autopark::model::scenario::Scenario;
+use autopark::sim::batch::{
     parse_noise, run_batch, summarise, BatchConfig, BatchRow, BatchSummary, CacheStrategy,
 };
-use autopark::scenario::Scenario;
 use plotters::prelude::*;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -162,7 +162,7 @@ fn print_summary(s: &BatchSummary, requested: usize, out: &Path) {
         "collisions   {} steps in {} runs",
         s.collisions, s.runs_with_collisions
     );
-    let p = |name: &str, q: &autopark::batch::Percentiles, unit: &str| {
+    let p = |name: &str, q: &autopark::sim::batch::Percentiles, unit: &str| {
         println!(
             "{name:<12} p5 {:.2}  p50 {:.2}  p95 {:.2} {unit}",
             q.p5, q.p50, q.p95

@@ -1,8 +1,8 @@
 //! `autopark check`: validation and the Eq. 7 report.
 
 use anyhow::{Context, Result};
-use autopark::feasibility::eq7;
-use autopark::scenario::Scenario;
+use autopark::manoeuvre::feasibility::eq7;
+use autopark::model::scenario::Scenario;
 use std::path::PathBuf;
 
 /// Arguments of `autopark check`.

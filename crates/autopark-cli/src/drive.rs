@@ -11,11 +11,12 @@
 
 use crate::plot::{bounds, draw_lot, init_font, size_for};
 use anyhow::{bail, Context, Result};
-use autopark::controller::{seek_goal, DriveOptions, Run, StepRecord, TwoStageController};
-use autopark::geometry::{Margins, OrientedRect};
-use autopark::path::Gear;
-use autopark::scenario::Scenario;
-use autopark::vehicle::{Pose, Vehicle};
+use autopark::collision::Margins;
+use autopark::control::{seek_goal, DriveOptions, Run, StepRecord, TwoStageController};
+use autopark::geometry::OrientedRect;
+use autopark::model::path::Gear;
+use autopark::model::scenario::Scenario;
+use autopark::model::vehicle::{Pose, Vehicle};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};

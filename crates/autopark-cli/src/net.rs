@@ -2,8 +2,8 @@
 
 use anyhow::{bail, Context, Result};
 use autopark::kernel::{Goal, Kernel, KernelError, LocalNet, LotRoute, MoveKind, Region, RouteSet};
-use autopark::path::Gear;
-use autopark::scenario::Scenario;
+use autopark::model::path::Gear;
+use autopark::model::scenario::Scenario;
 use petri::{Marking, Net};
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -8,13 +8,13 @@
 
 use crate::plot::{bounds, draw_lot, init_font, size_for};
 use anyhow::{anyhow, Context, Result};
-use autopark::controller::{seek_goal, DriveOptions, TrackOptions, TwoStageController};
-use autopark::drive::track_path_ff;
-use autopark::path::{Gear, Path as RefPath};
-use autopark::quintic::Quintic;
-use autopark::regions::{region_map, world_for_space, Grid, Manoeuvre};
-use autopark::scenario::{Family, Scenario};
-use autopark::vehicle::{Pose, Vehicle};
+use autopark::control::feed_forward::track_path_ff;
+use autopark::control::{seek_goal, DriveOptions, TrackOptions, TwoStageController};
+use autopark::manoeuvre::quintic::Quintic;
+use autopark::manoeuvre::regions::{region_map, world_for_space, Grid, Manoeuvre};
+use autopark::model::path::{Gear, Path as RefPath};
+use autopark::model::scenario::{Family, Scenario};
+use autopark::model::vehicle::{Pose, Vehicle};
 use clap::Parser;
 use glam::DVec2;
 use plotters::prelude::*;
@@ -412,7 +412,7 @@ fn fig22(path: &Path) -> Result<String> {
         let start = Pose::new(x, y, th.to_radians());
         let reference = RefPath::new(vec![Quintic { x_e: x, y_e: y }.segment(&goal, 0.05)]);
         let mut c1 = TwoStageController::paper_unoptimised();
-        let fuzzy = autopark::controller::track_path(
+        let fuzzy = autopark::control::track_path(
             &mut c1,
             &car,
             start,

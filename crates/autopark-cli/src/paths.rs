@@ -2,8 +2,8 @@
 
 use crate::plot::init_font;
 use anyhow::{Context, Result};
-use autopark::quintic::Quintic;
-use autopark::vehicle::{Pose, Vehicle};
+use autopark::manoeuvre::quintic::Quintic;
+use autopark::model::vehicle::{Pose, Vehicle};
 use plotters::prelude::*;
 use std::path::PathBuf;
 

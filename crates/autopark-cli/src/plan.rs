@@ -4,9 +4,9 @@
 use crate::drive::{car_outline, pe};
 use crate::plot::{bounds, draw_lot, init_font, size_for};
 use anyhow::{bail, Context, Result};
-use autopark::optimiser::{space_caches, GenerationRecord, OptimiserConfig, Plan};
-use autopark::path::Gear;
-use autopark::scenario::Scenario;
+use autopark::model::path::Gear;
+use autopark::model::scenario::Scenario;
+use autopark::planning::optimiser::{space_caches, GenerationRecord, OptimiserConfig, Plan};
 use autopark::sim::{SegmentRecord, VehicleRecord, WorldRecord};
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};

@@ -1,7 +1,7 @@
 //! Drawing helpers shared by the figures: the bundled font and the lot.
 
-use autopark::geometry::{ObstacleKind, World};
-use autopark::scenario::Scenario;
+use autopark::collision::{ObstacleKind, World};
+use autopark::model::scenario::Scenario;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::sync::Once;

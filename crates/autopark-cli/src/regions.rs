@@ -2,8 +2,8 @@
 
 use crate::plot::{bounds, draw_lot, init_font, size_for};
 use anyhow::{Context, Result};
-use autopark::regions::{region_map, Grid, Region, RegionMap};
-use autopark::scenario::{Family, Scenario};
+use autopark::manoeuvre::regions::{region_map, Grid, Region, RegionMap};
+use autopark::model::scenario::{Family, Scenario};
 use plotters::prelude::*;
 use std::path::PathBuf;
 

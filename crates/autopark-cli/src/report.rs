@@ -7,7 +7,7 @@
 //! browser test can check that it ran and drew the car.
 
 use anyhow::Result;
-use autopark::scenario::Scenario;
+use autopark::model::scenario::Scenario;
 use autopark::sim::RunRecord;
 use serde_json::json;
 

@@ -2,9 +2,9 @@
 
 use crate::report;
 use anyhow::{Context, Result};
-use autopark::controller::TwoStageController;
-use autopark::kernel_routes::KernelRoutes;
-use autopark::scenario::Scenario;
+use autopark::control::TwoStageController;
+use autopark::kernel::routes::KernelRoutes;
+use autopark::model::scenario::Scenario;
 use autopark::sim::{simulate, RouteSource, RunRecord, SimOptions};
 use std::path::{Path, PathBuf};
 

@@ -2,10 +2,10 @@
 //! write the run, the trajectory and the competition's solution file.
 
 use anyhow::{Context, Result};
-use autopark::controller::TwoStageController;
-use autopark::geometry::Margins;
+use autopark::collision::Margins;
+use autopark::control::TwoStageController;
+use autopark::sim::tpcap::{read, solve, tpcap_vehicle, SolveOptions, Solved};
 use autopark::sim::Outcome;
-use autopark::tpcap::{read, solve, tpcap_vehicle, SolveOptions, Solved};
 use clap::Parser;
 use std::io::Write;
 use std::path::{Path, PathBuf};

@@ -6,8 +6,8 @@ use crate::drive::{
     controller, draw_responses, draw_trajectories, drive_run, parse_pose, pe, setup, show,
 };
 use anyhow::{bail, Context, Result};
-use autopark::tuning::{tune, TuningCase, TuningOptions};
-use autopark::vehicle::Pose;
+use autopark::control::tuning::{tune, TuningCase, TuningOptions};
+use autopark::model::vehicle::Pose;
 use fuzzy::{Engine, Term};
 use plotters::prelude::*;
 use std::io::IsTerminal;

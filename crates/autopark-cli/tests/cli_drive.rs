@@ -3,9 +3,9 @@
 mod common;
 use common::{autopark, fails_naming, is_png, repo, tmp};
 
-use autopark::controller::{seek_goal, DriveOptions, TwoStageController};
-use autopark::path::Gear;
-use autopark::vehicle::{Pose, Vehicle};
+use autopark::control::{seek_goal, DriveOptions, TwoStageController};
+use autopark::model::path::Gear;
+use autopark::model::vehicle::{Pose, Vehicle};
 use std::path::Path;
 use std::process::Output;
 

@@ -3,7 +3,7 @@
 mod common;
 use common::{autopark, fails_naming, repo};
 
-use autopark::controller::TwoStageController;
+use autopark::control::TwoStageController;
 use std::path::PathBuf;
 use std::process::Output;
 

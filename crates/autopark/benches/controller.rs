@@ -1,9 +1,9 @@
 //! One two-stage evaluation of the paper-unoptimised controller (both stages,
 //! exact centroid), and one full steering decision (Eqs. 12-15 + both stages).
 
-use autopark::controller::TwoStageController;
-use autopark::path::Gear;
-use autopark::vehicle::Pose;
+use autopark::control::TwoStageController;
+use autopark::model::path::Gear;
+use autopark::model::vehicle::Pose;
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 

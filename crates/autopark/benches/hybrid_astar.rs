@@ -3,10 +3,10 @@
 //! `scripts/ompl_rrtconnect.py` gives OMPL's RRTConnect for the ratio in the README.
 //! Only the planning is timed: each case is parsed and moved to its local frame once.
 
-use autopark::geometry::Margins;
-use autopark::hybrid_astar::{plan, HybridOptions};
-use autopark::scenario::Scenario;
-use autopark::tpcap::{parse, tpcap_vehicle};
+use autopark::collision::Margins;
+use autopark::model::scenario::Scenario;
+use autopark::planning::hybrid_astar::{plan, HybridOptions};
+use autopark::sim::tpcap::{parse, tpcap_vehicle};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 

@@ -4,7 +4,7 @@
 //! both together, and the kernel's routes.
 
 use autopark::kernel::{Kernel, LotGeometry, LotNet};
-use autopark::scenario::{Family, Scenario};
+use autopark::model::scenario::{Family, Scenario};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::fmt::Write;
 

@@ -8,15 +8,17 @@
 //! check of the whole path, the merge of runs) and Eq. 11's objectives, against
 //! the whole plan (the rest is the GA itself: selection, crossover, mutation).
 
-use autopark::connect::{join, join_from_any};
-use autopark::geometry::check_path;
-use autopark::kernel_routes::KernelRoutes;
-use autopark::optimiser::{space_caches, Optimiser, OptimiserConfig, RouteSpec, SpaceCache};
-use autopark::path::Path;
-use autopark::quintic::Quintic;
-use autopark::scenario::Scenario;
+use autopark::collision::check_path;
+use autopark::kernel::routes::KernelRoutes;
+use autopark::manoeuvre::join::{join, join_from_any};
+use autopark::manoeuvre::quintic::Quintic;
+use autopark::model::path::Path;
+use autopark::model::scenario::Scenario;
+use autopark::model::vehicle::Pose;
+use autopark::planning::optimiser::{
+    space_caches, Optimiser, OptimiserConfig, RouteSpec, SpaceCache,
+};
 use autopark::sim::RouteSource;
-use autopark::vehicle::Pose;
 use criterion::{criterion_group, criterion_main, Criterion};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
@@ -107,7 +109,7 @@ fn breakdown(sc: &Scenario, caches: &[SpaceCache], routes: &[RouteSpec], total_m
             t_check += t.elapsed().as_secs_f64();
             if clear {
                 let t = Instant::now();
-                black_box(autopark::arcs::merge_runs(path));
+                black_box(autopark::manoeuvre::arcs::merge_runs(path));
                 t_assemble += t.elapsed().as_secs_f64();
             }
         }

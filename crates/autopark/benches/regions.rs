@@ -1,7 +1,7 @@
 //! Region map of one space at 0.1 m over 20 m x 8 m, per family, on one core.
 
-use autopark::regions::{region_map, Grid};
-use autopark::scenario::{Family, Scenario};
+use autopark::manoeuvre::regions::{region_map, Grid};
+use autopark::model::scenario::{Family, Scenario};
 use criterion::{criterion_group, criterion_main, Criterion};
 
 fn bench(c: &mut Criterion) {

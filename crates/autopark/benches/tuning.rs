@@ -2,10 +2,10 @@
 //! the paper's case (20, 30, -50 deg) -> (50, 70, 60 deg), forward. Target: under
 //! 10 s on a 2-core machine (the GA evaluates a generation in parallel).
 
-use autopark::controller::TwoStageController;
-use autopark::path::Gear;
-use autopark::tuning::{tune, TuningCase, TuningOptions};
-use autopark::vehicle::{Pose, Vehicle};
+use autopark::control::tuning::{tune, TuningCase, TuningOptions};
+use autopark::control::TwoStageController;
+use autopark::model::path::Gear;
+use autopark::model::vehicle::{Pose, Vehicle};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use std::time::Duration;

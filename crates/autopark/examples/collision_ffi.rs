@@ -19,11 +19,12 @@
 
 #![warn(missing_docs)]
 
-use autopark::geometry::swept::CONTACT_TOLERANCE_M;
-use autopark::geometry::{Margins, OrientedRect, World};
-use autopark::hybrid_astar::{plan, HybridOptions};
-use autopark::scenario::Scenario;
-use autopark::vehicle::{Pose, Vehicle};
+use autopark::collision::swept::CONTACT_TOLERANCE_M;
+use autopark::collision::{Margins, World};
+use autopark::geometry::OrientedRect;
+use autopark::model::scenario::Scenario;
+use autopark::model::vehicle::{Pose, Vehicle};
+use autopark::planning::hybrid_astar::{plan, HybridOptions};
 use std::cell::RefCell;
 use std::ffi::{c_char, c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};

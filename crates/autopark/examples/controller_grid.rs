@@ -12,7 +12,7 @@
 //! `stage,x1,x2,output` (stage 1: x1 = u1, x2 = u2, output theta_e; stage 2:
 //! x1 = d_e, x2 = theta_e_in, output phi), full precision.
 
-use autopark::controller::TwoStageController;
+use autopark::control::TwoStageController;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let c = TwoStageController::paper_unoptimised();

@@ -5,9 +5,9 @@
 //!
 //! `cargo run --release -p autopark --example min_space`
 
-use autopark::geometry::Margins;
-use autopark::regions::{region_map, Grid};
-use autopark::scenario::{Family, Scenario};
+use autopark::collision::Margins;
+use autopark::manoeuvre::regions::{region_map, Grid};
+use autopark::model::scenario::{Family, Scenario};
 
 fn lot(len: f64, margins: &Margins) -> Scenario {
     let c2 = 6.5 + 0.5 * len;

@@ -8,26 +8,12 @@
 //! SI units inside (metres, seconds, radians). A pose is the rear-axle centre.
 #![warn(missing_docs)]
 
-pub mod angle;
-pub mod arcs;
-pub mod batch;
-pub mod bays;
-pub mod connect;
-pub mod controller;
-pub mod drive;
-pub mod feasibility;
+pub mod collision;
+pub mod control;
 pub mod geometry;
-pub mod hybrid_astar;
+pub mod io;
 pub mod kernel;
-pub mod kernel_routes;
-pub mod optimiser;
-pub mod path;
-pub mod quintic;
-pub mod regions;
-pub mod rs_path;
-pub mod scenario;
+pub mod manoeuvre;
+pub mod model;
+pub mod planning;
 pub mod sim;
-pub mod space;
-pub mod tpcap;
-pub mod tuning;
-pub mod vehicle;

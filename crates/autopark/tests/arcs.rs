@@ -1,9 +1,9 @@
 //! The arcs family enters standard 6.5 m spaces between parked cars.
 
-use autopark::arcs::ArcsPlanner;
-use autopark::geometry::{check_path, Margins};
-use autopark::scenario::Scenario;
-use autopark::vehicle::Pose;
+use autopark::collision::{check_path, Margins};
+use autopark::manoeuvre::arcs::ArcsPlanner;
+use autopark::model::scenario::Scenario;
+use autopark::model::vehicle::Pose;
 
 fn load(name: &str) -> Scenario {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))

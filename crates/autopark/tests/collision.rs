@@ -1,11 +1,9 @@
 //! Whole-footprint collision: what the paper's corner test misses, and the swept check.
 
-use autopark::geometry::{
-    check_path, rect_intersects_polygon, Margins, Obstacle, ObstacleKind, OrientedRect, Polygon,
-    World,
-};
-use autopark::path::{Gear, Path, Segment};
-use autopark::vehicle::{Pose, Vehicle};
+use autopark::collision::{check_path, Margins, Obstacle, ObstacleKind, World};
+use autopark::geometry::{rect_intersects_polygon, OrientedRect, Polygon};
+use autopark::model::path::{Gear, Path, Segment};
+use autopark::model::vehicle::{Pose, Vehicle};
 use glam::DVec2;
 
 #[test]

@@ -1,14 +1,14 @@
 //! The kernel's free-space connections (`connect_k`, hybrid A*): a car where no paper
 //! move starts still gets routes from the Petri net, and the whole loop parks it.
 
-use autopark::controller::TwoStageController;
-use autopark::geometry::check_path;
+use autopark::collision::check_path;
+use autopark::control::TwoStageController;
+use autopark::kernel::routes::KernelRoutes;
 use autopark::kernel::MoveKind;
-use autopark::kernel_routes::KernelRoutes;
-use autopark::optimiser::space_caches;
-use autopark::scenario::Scenario;
+use autopark::model::scenario::Scenario;
+use autopark::model::vehicle::Pose;
+use autopark::planning::optimiser::space_caches;
 use autopark::sim::{simulate, ConnectScope, Outcome, RouteSource, SimOptions};
-use autopark::vehicle::Pose;
 use std::collections::BTreeMap;
 
 fn load(name: &str) -> Scenario {
@@ -177,7 +177,7 @@ fn across_the_aisle_and_part_way_out_of_a_space_park_too() {
 /// stands.
 #[test]
 fn connections_end_only_at_entries_clear_in_the_world_as_it_stands() {
-    use autopark::batch::{run_one, BatchConfig, CacheStore, CacheStrategy};
+    use autopark::sim::batch::{run_one, BatchConfig, CacheStore, CacheStrategy};
     let base = load("paper-lot.toml");
     let cfg = BatchConfig {
         runs: 100,
@@ -260,7 +260,7 @@ fn only_a_start_inside_the_margins_gets_smaller_ones() {
     let goal = sc.space("S4").unwrap().goal_pose(&sc.vehicle);
     let fp = autopark::geometry::OrientedRect::footprint(&sc.vehicle, goal);
     let to_kerb = world
-        .slack(&fp, &autopark::geometry::Margins::ZERO)
+        .slack(&fp, &autopark::collision::Margins::ZERO)
         .distance_m;
     let near = Pose::new(goal.x, goal.y - (to_kerb - 0.2), goal.theta);
     let tight = k.connections(&sc, &world, &caches, near, &free);

@@ -1,8 +1,8 @@
 //! The controller's definition: tables, terms, hand-computed evaluations, FLL.
 
-use autopark::controller::{control_inputs, TwoStageController, ANGLE_TERMS, TABLE1, TABLE2};
-use autopark::path::Gear;
-use autopark::vehicle::Pose;
+use autopark::control::{control_inputs, TwoStageController, ANGLE_TERMS, TABLE1, TABLE2};
+use autopark::model::path::Gear;
+use autopark::model::vehicle::Pose;
 use fuzzy::Membership;
 
 #[test]
@@ -144,7 +144,7 @@ fn fll_round_trip_and_the_shipped_file() {
     let cut = text.split("RuleBlock: stage2").next().unwrap_or("");
     assert!(matches!(
         TwoStageController::from_fll(cut),
-        Err(autopark::controller::ControllerError::Layout(_))
+        Err(autopark::control::ControllerError::Layout(_))
     ));
     assert!(TwoStageController::from_fll("Engine: x\n").is_err());
 }

@@ -1,9 +1,9 @@
 //! A steering decision allocates nothing (counted with a global allocator), so the
 //! controller can run in a fixed-rate loop.
 
-use autopark::controller::TwoStageController;
-use autopark::path::Gear;
-use autopark::vehicle::Pose;
+use autopark::control::TwoStageController;
+use autopark::model::path::Gear;
+use autopark::model::vehicle::Pose;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 

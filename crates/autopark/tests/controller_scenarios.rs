@@ -1,12 +1,12 @@
 //! The paper's closed-loop cases with the unoptimised controller (Figs. 19 and 22),
 //! plus robustness around them. Run with `--nocapture` to see the measured numbers.
 
-use autopark::controller::{
+use autopark::control::{
     objective_e, seek_goal, track_path, DriveOptions, Tolerance, TrackOptions, TwoStageController,
 };
-use autopark::path::{Gear, Path, Segment};
-use autopark::quintic::Quintic;
-use autopark::vehicle::{Pose, Vehicle};
+use autopark::manoeuvre::quintic::Quintic;
+use autopark::model::path::{Gear, Path, Segment};
+use autopark::model::vehicle::{Pose, Vehicle};
 
 fn deg(d: f64) -> f64 {
     d.to_radians()

@@ -5,16 +5,17 @@
 //! Every test runs paper-lot, whose caches are built once for the file (they do not
 //! depend on the events or the faults: occupancy is the same in every test).
 
-use autopark::controller::TwoStageController;
-use autopark::drive::Noise;
-use autopark::geometry::Margins;
-use autopark::geometry::{Obstacle, ObstacleKind, OrientedRect, Polygon, World};
-use autopark::kernel_routes::KernelRoutes;
-use autopark::optimiser::{space_caches, SpaceCache};
-use autopark::path::Gear;
-use autopark::scenario::{Event, EventKind, Scenario};
+use autopark::collision::Margins;
+use autopark::collision::{Obstacle, ObstacleKind, World};
+use autopark::control::feed_forward::Noise;
+use autopark::control::TwoStageController;
+use autopark::geometry::{OrientedRect, Polygon};
+use autopark::kernel::routes::KernelRoutes;
+use autopark::model::path::Gear;
+use autopark::model::scenario::{Event, EventKind, Scenario};
+use autopark::model::vehicle::Pose;
+use autopark::planning::optimiser::{space_caches, SpaceCache};
 use autopark::sim::{simulate_with_caches, Outcome, RunRecord, SimOptions};
-use autopark::vehicle::Pose;
 use glam::DVec2;
 use std::sync::OnceLock;
 

@@ -1,13 +1,13 @@
 //! Bays entered nose first (`entry = "forward"`), through the whole pipeline on the
 //! shipped `scenarios/forward-bays.toml`.
 
-use autopark::controller::TwoStageController;
-use autopark::kernel_routes::KernelRoutes;
-use autopark::optimiser::space_caches;
-use autopark::path::Gear;
-use autopark::scenario::{Event, EventKind, Scenario};
+use autopark::control::TwoStageController;
+use autopark::kernel::routes::KernelRoutes;
+use autopark::model::path::Gear;
+use autopark::model::scenario::{Event, EventKind, Scenario};
+use autopark::model::space::Entry;
+use autopark::planning::optimiser::space_caches;
 use autopark::sim::{simulate, ConnectScope, Outcome, RouteSource, SimOptions};
-use autopark::space::Entry;
 use std::collections::BTreeMap;
 
 fn load() -> Scenario {
@@ -38,7 +38,7 @@ fn every_entry_of_a_forward_bay_is_one_forward_run_onto_the_goal() {
             let e = path.end().unwrap();
             assert!((e.position() - goal.position()).length() < 1e-9);
             // Parked facing into the bay: the space's heading.
-            assert!(autopark::angle::wrap_pi(e.theta - space.heading_rad).abs() < 1e-9);
+            assert!(autopark::model::angle::wrap_pi(e.theta - space.heading_rad).abs() < 1e-9);
             assert!(path.max_abs_kappa() <= sc.vehicle.kappa_max() + 1e-12);
         }
     }

@@ -1,10 +1,11 @@
 //! Hybrid A*: results with hand-checkable values, the typed failures and budgets,
 //! determinism.
 
-use autopark::geometry::{check_path, Margins, Obstacle, ObstacleKind, Polygon, World};
-use autopark::hybrid_astar::{plan, HybridOptions, PlanError};
-use autopark::tpcap::tpcap_vehicle;
-use autopark::vehicle::Pose;
+use autopark::collision::{check_path, Margins, Obstacle, ObstacleKind, World};
+use autopark::geometry::Polygon;
+use autopark::model::vehicle::Pose;
+use autopark::planning::hybrid_astar::{plan, HybridOptions, PlanError};
+use autopark::sim::tpcap::tpcap_vehicle;
 use glam::DVec2;
 
 fn wall(x0: f64, y0: f64, x1: f64, y1: f64) -> Obstacle {

@@ -1,12 +1,12 @@
 //! Hybrid A* plus tracking on cases built here: a parallel space 0.6 m longer than the
 //! car, 45 and 60 degree bays, a non-convex garage, a start facing away from the space,
-//! a cluttered lot. Each goes through the TPCAP pipeline ([`autopark::tpcap::solve`]),
+//! a cluttered lot. Each goes through the TPCAP pipeline ([`autopark::sim::tpcap::solve`]),
 //! so planning, tracking and the contact check are all exercised.
 
-use autopark::controller::TwoStageController;
-use autopark::geometry::{check_path, Margins};
-use autopark::tpcap::{solve, tpcap_vehicle, SolveOptions, Solved, TpcapCase};
-use autopark::vehicle::{Pose, Vehicle};
+use autopark::collision::{check_path, Margins};
+use autopark::control::TwoStageController;
+use autopark::model::vehicle::{Pose, Vehicle};
+use autopark::sim::tpcap::{solve, tpcap_vehicle, SolveOptions, Solved, TpcapCase};
 use glam::DVec2;
 use std::f64::consts::FRAC_PI_2;
 
@@ -58,7 +58,7 @@ fn assert_parks(c: &TpcapCase, opts: &SolveOptions) -> Solved {
     let end = path.end().expect("non-empty plan");
     assert!(
         (end.position() - s.local.goal.position()).length() < 1e-6
-            && autopark::angle::heading_error(end.theta, s.local.goal.theta) < 1e-6,
+            && autopark::model::angle::heading_error(end.theta, s.local.goal.theta) < 1e-6,
         "{}: plan ends at {end:?}, goal {:?}",
         c.name,
         s.local.goal

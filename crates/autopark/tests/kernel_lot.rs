@@ -1,13 +1,13 @@
 //! The lot net and the decision kernel on the shipped paper lot.
 
-use autopark::geometry::swept::check_segment;
+use autopark::collision::swept::check_segment;
 use autopark::kernel::{
     Kernel, KernelError, LotNet, ManoeuvreKind, MoveKind, Node, RouteLimits, Shape,
 };
-use autopark::quintic::Quintic;
-use autopark::regions::{world_for_space, Manoeuvre, Region};
-use autopark::scenario::Scenario;
-use autopark::vehicle::Pose;
+use autopark::manoeuvre::quintic::Quintic;
+use autopark::manoeuvre::regions::{world_for_space, Manoeuvre, Region};
+use autopark::model::scenario::Scenario;
+use autopark::model::vehicle::Pose;
 use glam::DVec2;
 use petri::Net;
 use std::path::Path;
@@ -338,7 +338,7 @@ fn lot_net_without_the_kernel() {
 /// The paper lot turned by `deg` about the origin: every point, heading and the
 /// start. Nothing in the lot net may depend on the aisle running along x.
 fn rotated_paper_lot(deg: f64) -> Scenario {
-    use autopark::scenario::ScenarioFile;
+    use autopark::model::scenario::ScenarioFile;
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-lot.toml");
     let text = std::fs::read_to_string(p).unwrap();
     let mut raw: ScenarioFile = toml::from_str(&text).unwrap();

@@ -71,7 +71,7 @@ fn text(p: &Path) -> String {
 }
 
 fn scenario(p: &Path) -> Result<(), String> {
-    autopark::scenario::Scenario::load(p)
+    autopark::model::scenario::Scenario::load(p)
         .map(|_| ())
         .map_err(|e| e.to_string())
 }
@@ -237,7 +237,7 @@ fn fcl_files() {
 #[test]
 fn tpcap_files() {
     let got = run_all("tpcap", &|p: &Path| {
-        autopark::tpcap::read(p)
+        autopark::sim::tpcap::read(p)
             .map(|_| ())
             .map_err(|e| e.to_string())
     });

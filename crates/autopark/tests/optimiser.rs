@@ -1,8 +1,8 @@
 //! The GA path optimiser on the shipped lot.
 
-use autopark::geometry::{check_path, Margins};
-use autopark::optimiser::{space_caches, Optimiser, OptimiserConfig, RouteSpec};
-use autopark::scenario::Scenario;
+use autopark::collision::{check_path, Margins};
+use autopark::model::scenario::Scenario;
+use autopark::planning::optimiser::{space_caches, Optimiser, OptimiserConfig, RouteSpec};
 
 fn load(name: &str) -> Scenario {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -1,11 +1,13 @@
 //! Issue-5 behaviour of the path optimiser on the shipped lot (SPEC §6, paper Figs. 25-28).
 
-use autopark::geometry::{check_path, Margins};
-use autopark::kernel_routes::KernelRoutes;
-use autopark::optimiser::{space_caches, Optimiser, OptimiserConfig, Plan, RouteSpec, SpaceCache};
-use autopark::scenario::Scenario;
+use autopark::collision::{check_path, Margins};
+use autopark::kernel::routes::KernelRoutes;
+use autopark::model::scenario::Scenario;
+use autopark::model::vehicle::Pose;
+use autopark::planning::optimiser::{
+    space_caches, Optimiser, OptimiserConfig, Plan, RouteSpec, SpaceCache,
+};
 use autopark::sim::RouteSource;
-use autopark::vehicle::Pose;
 use std::collections::BTreeMap;
 
 fn load(name: &str) -> Scenario {

@@ -10,15 +10,17 @@
 //!
 //! The SAT footprint test against parry2d-f64 lives in tests/geometry_oracle.rs.
 
-use autopark::angle::wrap_pi;
-use autopark::batch::random_start;
-use autopark::geometry::{check_path, Margins};
+use autopark::collision::{check_path, Margins};
+use autopark::kernel::routes::KernelRoutes;
 use autopark::kernel::Kernel;
-use autopark::kernel_routes::KernelRoutes;
-use autopark::optimiser::{space_caches, Optimiser, OptimiserConfig, Plan, PlanError, SpaceCache};
-use autopark::scenario::Scenario;
+use autopark::model::angle::wrap_pi;
+use autopark::model::scenario::Scenario;
+use autopark::model::vehicle::Pose;
+use autopark::planning::optimiser::{
+    space_caches, Optimiser, OptimiserConfig, Plan, PlanError, SpaceCache,
+};
+use autopark::sim::batch::random_start;
 use autopark::sim::RouteSource;
-use autopark::vehicle::Pose;
 use proptest::prelude::*;
 use rand::rngs::ChaCha8Rng;
 use rand::SeedableRng;
@@ -199,9 +201,9 @@ fn optimiser_plan_equal_on_one_and_two_threads() {
 /// with every kind of variation on (the event runs are driven twice).
 #[test]
 fn batch_rows_equal_on_one_and_two_threads() {
-    use autopark::batch::{run_batch, BatchConfig, CacheStrategy};
-    use autopark::controller::TwoStageController;
-    use autopark::drive::Noise;
+    use autopark::control::feed_forward::Noise;
+    use autopark::control::TwoStageController;
+    use autopark::sim::batch::{run_batch, BatchConfig, CacheStrategy};
     let cfg = BatchConfig {
         runs: 2,
         seed: 21,
@@ -226,7 +228,7 @@ fn batch_rows_equal_on_one_and_two_threads() {
     assert_eq!(one.len(), 2);
     // Planning time is wall time; everything else must match. NaN != NaN: compare the
     // rows as JSON text (NaN serialises as null).
-    let text = |rows: &Vec<autopark::batch::BatchRow>| {
+    let text = |rows: &Vec<autopark::sim::batch::BatchRow>| {
         let mut rows = rows.clone();
         rows.iter_mut().for_each(|r| r.plan_ms = 0.0);
         serde_json::to_string(&rows).expect("json")

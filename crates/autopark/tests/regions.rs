@@ -1,7 +1,7 @@
 //! Ready-for-parking regions of the shipped scenarios.
 
-use autopark::regions::{region_map, Grid, Region};
-use autopark::scenario::{Family, Scenario};
+use autopark::manoeuvre::regions::{region_map, Grid, Region};
+use autopark::model::scenario::{Family, Scenario};
 
 fn load(name: &str) -> Scenario {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -1,7 +1,7 @@
 //! Every validation rule of a scenario answers with an error that names the file, the
 //! field, the value and the rule; never a panic.
 
-use autopark::scenario::{Scenario, ScenarioError};
+use autopark::model::scenario::{Scenario, ScenarioError};
 
 const BASE: &str = r#"
 drivable = [[-6.0, -1.0], [32.0, -1.0], [32.0, 8.5], [-6.0, 8.5]]

@@ -1,8 +1,8 @@
 //! The whole loop on the shipped movie scenarios.
 
-use autopark::controller::TwoStageController;
-use autopark::kernel_routes::KernelRoutes;
-use autopark::scenario::Scenario;
+use autopark::control::TwoStageController;
+use autopark::kernel::routes::KernelRoutes;
+use autopark::model::scenario::Scenario;
 use autopark::sim::{simulate, Outcome, RunRecord, SimOptions};
 
 fn load(name: &str) -> Scenario {
@@ -89,9 +89,9 @@ fn paper_lot_parks() {
 
 #[test]
 fn mixed_lot_bays_have_ready_regions_and_movie3_crosses_space_types() {
-    use autopark::regions::{region_map, Grid};
-    use autopark::scenario::Family;
-    use autopark::space::SpaceKind;
+    use autopark::manoeuvre::regions::{region_map, Grid};
+    use autopark::model::scenario::Family;
+    use autopark::model::space::SpaceKind;
     let sc = load("mixed-lot.toml");
     let grid = Grid {
         step_m: 0.5,

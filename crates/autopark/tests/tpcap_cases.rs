@@ -3,9 +3,10 @@
 //! two-stage controller. The files' text is embedded so the test runs anywhere; a test
 //! checks it against the shared copy when that exists.
 
-use autopark::controller::TwoStageController;
-use autopark::geometry::{check_path, swept::check_pose, Margins};
-use autopark::tpcap::{parse, solve, tpcap_vehicle, SolveOptions};
+use autopark::collision::swept::check_pose;
+use autopark::collision::{check_path, Margins};
+use autopark::control::TwoStageController;
+use autopark::sim::tpcap::{parse, solve, tpcap_vehicle, SolveOptions};
 
 // Case1 parallel, Case2 perpendicular (reverse in), Case3 angled (reverse in).
 const CASE1: &str = "-16.0199004975124,-13.5074626865672,0.200398553825878,-11.3930348258706,-14.7512437810945,0.379494743668899,3,4,4,4,-27.4772772205217,-20.1206970670547,-13.54449831631,-14.5639289410347,-12.8250820695946,-16.3677593831667,-26.7578609738064,-21.9245275091866,-7.33140777695847,-12.0859808080382,6.60137112725331,-6.52921268201827,7.32078737396869,-8.33304312415022,-6.61199153024308,-13.8898112501702,-26.6684777172482,-22.2659643815702,6.27303390041167,-9.05522345303718,7.63848515917477,-11.2058091855891,-25.9516158063976,-23.6314156403333\r\n";
@@ -71,7 +72,7 @@ fn shipped_cases_park_without_contact() {
         let goal = s.local.to_case(s.local.goal);
         let fin_case = s.local.to_case(fin);
         let d = (fin_case.position() - glam::DVec2::new(case.goal.x, case.goal.y)).length();
-        let h = autopark::angle::heading_error(fin.theta, goal.theta).to_degrees();
+        let h = autopark::model::angle::heading_error(fin.theta, goal.theta).to_degrees();
         assert!(d < 0.1 && h < 2.0, "Case{n}: {d:.4} m {h:.3} deg");
         assert_eq!(s.record.outcome, autopark::sim::Outcome::Parked);
         // The driven steering never exceeds the TPCAP limit of 0.75 rad.

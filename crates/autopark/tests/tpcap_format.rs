@@ -2,7 +2,7 @@
 //! the rule. Files are written to a temporary directory and read back, so the file name
 //! in the message is the one on disk.
 
-use autopark::tpcap::{read, tpcap_vehicle, Position, TpcapErrorKind};
+use autopark::sim::tpcap::{read, tpcap_vehicle, Position, TpcapErrorKind};
 use std::path::PathBuf;
 
 fn write(name: &str, text: &str) -> PathBuf {

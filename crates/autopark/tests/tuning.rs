@@ -7,10 +7,10 @@
 //! paper's setting (population 20, 50 generations) is what `autopark tune` runs
 //! by default and what `benches/tuning.rs` times.
 
-use autopark::controller::{seek_goal, DriveOptions, StepRecord, TwoStageController};
-use autopark::path::Gear;
-use autopark::tuning::{tune, TuningCase, TuningOptions};
-use autopark::vehicle::{Pose, Vehicle};
+use autopark::control::tuning::{tune, TuningCase, TuningOptions};
+use autopark::control::{seek_goal, DriveOptions, StepRecord, TwoStageController};
+use autopark::model::path::Gear;
+use autopark::model::vehicle::{Pose, Vehicle};
 use genetic::GaConfig;
 
 fn paper_case() -> TuningCase {
@@ -32,7 +32,7 @@ fn eq17(steps: &[StepRecord], d0: f64, bearing0: f64) -> f64 {
         .sum()
 }
 
-fn drive(ctrl: &TwoStageController, case: &TuningCase) -> autopark::controller::Run {
+fn drive(ctrl: &TwoStageController, case: &TuningCase) -> autopark::control::Run {
     seek_goal(
         &mut ctrl.clone(),
         &Vehicle::camry(),

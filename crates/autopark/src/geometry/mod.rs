@@ -10,12 +10,8 @@ pub mod intersect;
 pub mod polygon;
 pub mod rect;
 pub mod sat;
-pub mod swept;
-pub mod world;
 
 pub use distance::{rect_polygon_distance, segment_distance};
 pub use intersect::rect_intersects_polygon;
 pub use polygon::Polygon;
 pub use rect::OrientedRect;
-pub use swept::{check_path, Contact};
-pub use world::{Margins, Obstacle, ObstacleKind, World};

@@ -1,6 +1,6 @@
 //! Oriented rectangles: the car's footprint.
 
-use crate::vehicle::{Pose, Vehicle};
+use crate::model::vehicle::{Pose, Vehicle};
 use glam::DVec2;
 
 /// A rectangle with centre, half extents along its own axes and a rotation.

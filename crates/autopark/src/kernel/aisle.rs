@@ -10,12 +10,13 @@
 //! A cell is a place only if the car standing at its centre, heading along the aisle,
 //! keeps every margin; the others are listed as blocked.
 
-use crate::angle::wrap_pi;
-use crate::geometry::swept::CONTACT_TOLERANCE_M;
-use crate::geometry::{OrientedRect, World};
-use crate::quintic::Quintic;
-use crate::scenario::Scenario;
-use crate::vehicle::{Pose, Vehicle};
+use crate::collision::swept::CONTACT_TOLERANCE_M;
+use crate::collision::World;
+use crate::geometry::OrientedRect;
+use crate::manoeuvre::quintic::Quintic;
+use crate::model::angle::wrap_pi;
+use crate::model::scenario::Scenario;
+use crate::model::vehicle::{Pose, Vehicle};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;

@@ -8,7 +8,7 @@
 //! adds it to the net as one transition, and only when the planner found the path, so
 //! decisions (which spaces are free, which routes exist) still come from the net.
 
-use crate::path::{Gear, Path};
+use crate::model::path::{Gear, Path};
 use serde::{Deserialize, Serialize};
 
 /// Where a connection ends.

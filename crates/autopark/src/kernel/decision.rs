@@ -8,9 +8,9 @@
 
 use super::connection::Connection;
 use super::lot_net::{LotError, LotNet};
-use crate::path::Gear;
-use crate::scenario::Scenario;
-use crate::vehicle::Pose;
+use crate::model::path::Gear;
+use crate::model::scenario::Scenario;
+use crate::model::vehicle::Pose;
 use petri::{FiringSequence, Marking, ReachabilityGraph, SearchError};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -148,7 +148,7 @@ impl LotRoute {
 ///
 /// ```
 /// use autopark::kernel::gear_runs;
-/// use autopark::path::Gear::{Forward, Reverse};
+/// use autopark::model::path::Gear::{Forward, Reverse};
 /// // The paper's P8 -T3-> P4 -T5-> P5 -park-> PG: reverse, forward, reverse.
 /// let runs = gear_runs(&[Reverse, Forward, Reverse]);
 /// assert_eq!(runs.len(), 3); // two gear changes

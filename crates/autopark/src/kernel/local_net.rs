@@ -14,7 +14,7 @@
 use petri::{Marking, Matrix, Net, NetError, PlaceId, SearchError, TransitionId};
 use serde::{Deserialize, Serialize};
 
-use crate::path::Gear;
+use crate::model::path::Gear;
 
 /// The six manoeuvre kinds of the paper's Fig. 10.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]

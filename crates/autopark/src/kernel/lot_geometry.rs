@@ -8,14 +8,14 @@
 
 use super::aisle::{AisleError, AisleGrid, ROWS};
 use super::local_net::ManoeuvreKind;
-use crate::angle::wrap_pi;
-use crate::geometry::swept::check_segment;
-use crate::geometry::World;
-use crate::path::{Gear, Segment};
-use crate::quintic::Quintic;
-use crate::regions::{world_for_space, Grid, Manoeuvre, Region};
-use crate::scenario::{Family, Scenario};
-use crate::vehicle::Pose;
+use crate::collision::swept::check_segment;
+use crate::collision::World;
+use crate::manoeuvre::quintic::Quintic;
+use crate::manoeuvre::regions::{world_for_space, Grid, Manoeuvre, Region};
+use crate::model::angle::wrap_pi;
+use crate::model::path::{Gear, Segment};
+use crate::model::scenario::{Family, Scenario};
+use crate::model::vehicle::Pose;
 use glam::DVec2;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -206,8 +206,8 @@ fn world_box(frame: &Pose, lo: DVec2, hi: DVec2) -> (DVec2, DVec2) {
 /// The world bounding box of a box given in a space's design frame (mirrored for a
 /// space whose aisle is on its right).
 fn design_box(
-    space: &crate::space::Space,
-    vehicle: &crate::vehicle::Vehicle,
+    space: &crate::model::space::Space,
+    vehicle: &crate::model::vehicle::Vehicle,
     lo: DVec2,
     hi: DVec2,
 ) -> (DVec2, DVec2) {

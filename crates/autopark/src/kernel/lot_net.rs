@@ -11,8 +11,8 @@
 use super::aisle::{AisleError, AisleGrid};
 use super::connection::{ConnectEnd, Connection};
 use super::lot_geometry::{LotGeometry, LotMove, MoveKind, Node, Shape};
-use crate::scenario::Scenario;
-use crate::vehicle::Pose;
+use crate::model::scenario::Scenario;
+use crate::model::vehicle::Pose;
 use petri::{Marking, Net, NetError, PlaceId, TransitionId};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -93,7 +93,7 @@ impl LotNet {
     ///
     /// ```no_run
     /// use autopark::kernel::LotNet;
-    /// use autopark::scenario::Scenario;
+    /// use autopark::model::scenario::Scenario;
     /// let scenario = Scenario::load(std::path::Path::new("scenarios/paper-lot.toml"))?;
     /// let lot = LotNet::build(&scenario)?;
     /// let g = lot.net().reachability(&lot.net().initial_marking(), 10_000)?;

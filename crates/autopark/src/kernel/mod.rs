@@ -16,6 +16,7 @@ pub mod decision;
 pub mod local_net;
 pub mod lot_geometry;
 pub mod lot_net;
+pub mod routes;
 
 pub use aisle::{AisleError, AisleGrid, Cell};
 pub use connection::{ConnectEnd, Connection};

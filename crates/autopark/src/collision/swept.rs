@@ -1,0 +1,136 @@
+//! The swept-footprint test along a sampled path.
+//!
+//! Conservative advancement: between two poses, no point of the car moves farther than
+//! `ds + r |d theta|`, with `r` the largest distance from the rear axle to the footprint.
+//! So from a pose whose clearance over the margin is `c`, every pose within that much
+//! motion is clear as well, and the next test can be that far on. Far from obstacles the
+//! steps are long; near them they shrink, down to a tolerance under which we report a
+//! contact. No contact can fall between tests, whatever the path's own sampling.
+
+use super::World;
+use crate::collision::world::Margins;
+use crate::geometry::OrientedRect;
+use crate::model::path::{Path, Segment};
+use crate::model::vehicle::{Pose, Vehicle};
+use serde::{Deserialize, Serialize};
+
+/// Clearance below which a pose counts as touching the margin, metres.
+pub const CONTACT_TOLERANCE_M: f64 = 1e-4;
+
+/// Where a path breaks a margin.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Contact {
+    /// Index of the segment.
+    pub segment: usize,
+    /// Arc length into the segment, metres.
+    pub s_m: f64,
+    /// The pose there.
+    pub pose: Pose,
+    /// The obstacle index, `None` for the drivable boundary.
+    pub obstacle: Option<usize>,
+    /// Clearance over the margin there (negative or within tolerance of zero).
+    pub slack_m: f64,
+}
+
+/// Checks the whole path; returns the smallest clearance over the margins met, or the first
+/// contact.
+pub fn check_path(
+    vehicle: &Vehicle,
+    world: &World,
+    margins: &Margins,
+    path: &Path,
+) -> Result<f64, Contact> {
+    let mut min_slack = f64::INFINITY;
+    for (k, seg) in path.segments.iter().enumerate() {
+        min_slack = min_slack.min(check_segment(vehicle, world, margins, seg, k)?);
+    }
+    Ok(min_slack)
+}
+
+/// Checks one segment (see [`check_path`]); `index` is reported in a contact.
+pub fn check_segment(
+    vehicle: &Vehicle,
+    world: &World,
+    margins: &Margins,
+    seg: &Segment,
+    index: usize,
+) -> Result<f64, Contact> {
+    let r = vehicle.max_reach_from_rear_axle();
+    let pts = &seg.points;
+    let Some(first) = pts.first() else {
+        return Ok(f64::INFINITY);
+    };
+    let mut min_slack = f64::INFINITY;
+    // Current test position: interval i, fraction t in [0, 1].
+    let mut i = 0usize;
+    let mut t = 0.0f64;
+    let mut pose = first.pose;
+    let mut s_here = first.s;
+    loop {
+        let sl = world.slack(&OrientedRect::footprint(vehicle, pose), margins);
+        min_slack = min_slack.min(sl.slack_m);
+        if sl.slack_m < CONTACT_TOLERANCE_M {
+            return Err(Contact {
+                segment: index,
+                s_m: s_here,
+                pose,
+                obstacle: sl.obstacle,
+                slack_m: sl.slack_m,
+            });
+        }
+        let mut budget = sl.slack_m;
+        // Walk forward while the motion stays within the budget.
+        loop {
+            let (Some(a), Some(b)) = (pts.get(i), pts.get(i + 1)) else {
+                return Ok(min_slack);
+            };
+            let ds = (b.s - a.s)
+                .abs()
+                .max((b.pose.position() - a.pose.position()).length());
+            let dth = crate::model::angle::wrap_pi(b.pose.theta - a.pose.theta).abs();
+            let full = ds + r * dth;
+            let rest = full * (1.0 - t);
+            if rest <= budget {
+                budget -= rest;
+                i += 1;
+                t = 0.0;
+                if i + 1 >= pts.len() {
+                    // Reached the last sample: it is covered by the budget as well.
+                    return Ok(min_slack);
+                }
+                continue;
+            }
+            // Stop inside this interval.
+            t += if full > 0.0 { budget / full } else { 1.0 };
+            t = t.min(1.0);
+            let th = a.pose.theta + t * crate::model::angle::wrap_pi(b.pose.theta - a.pose.theta);
+            pose = Pose::new(
+                a.pose.x + t * (b.pose.x - a.pose.x),
+                a.pose.y + t * (b.pose.y - a.pose.y),
+                th,
+            );
+            s_here = a.s + t * (b.s - a.s);
+            break;
+        }
+    }
+}
+
+/// Checks a single pose against the margins.
+pub fn check_pose(
+    vehicle: &Vehicle,
+    world: &World,
+    margins: &Margins,
+    pose: Pose,
+) -> Result<f64, Contact> {
+    let sl = world.slack(&OrientedRect::footprint(vehicle, pose), margins);
+    if sl.slack_m < CONTACT_TOLERANCE_M {
+        return Err(Contact {
+            segment: 0,
+            s_m: 0.0,
+            pose,
+            obstacle: sl.obstacle,
+            slack_m: sl.slack_m,
+        });
+    }
+    Ok(sl.slack_m)
+}

@@ -1,0 +1,204 @@
+//! The obstacles a footprint is tested against, each kind with its own margin.
+//!
+//! Margins (the paper's eps_safe) differ by what the obstacle is: 0.3 m is right for walls,
+//! kerbs and the aisle, but measured against a 6.5 m space between two parked cars it leaves
+//! no way in, so parked cars get a smaller default. Contact itself (zero margin) is always
+//! tested on the true footprint too.
+
+use crate::geometry::distance::segment_distance;
+use crate::geometry::{rect_polygon_distance, OrientedRect, Polygon};
+use serde::{Deserialize, Serialize};
+
+/// What an obstacle is; selects its margin.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ObstacleKind {
+    /// A wall or building edge.
+    Wall,
+    /// A kerb at the back of a space.
+    Kerb,
+    /// A car parked in a space (every occupied space becomes one).
+    ParkedCar,
+    /// Anything else (a pillar, a cone, an obstacle that appears during a run).
+    Other,
+}
+
+/// Margins by obstacle kind, metres. The clearance a footprint must keep from each.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Margins {
+    /// Walls and the drivable area's boundary.
+    pub wall_m: f64,
+    /// Kerbs.
+    pub kerb_m: f64,
+    /// Parked cars.
+    pub parked_car_m: f64,
+    /// Other obstacles.
+    pub other_m: f64,
+}
+
+impl Default for Margins {
+    /// eps_safe = 0.3 m for walls, kerbs and others; 0.1 m for parked cars, the largest
+    /// margin with which the arcs family still enters a 6.5 m space between two of them.
+    fn default() -> Self {
+        Margins {
+            wall_m: 0.3,
+            kerb_m: 0.3,
+            parked_car_m: 0.1,
+            other_m: 0.3,
+        }
+    }
+}
+
+impl Margins {
+    /// No margin at all: the contact test.
+    pub const ZERO: Margins = Margins {
+        wall_m: 0.0,
+        kerb_m: 0.0,
+        parked_car_m: 0.0,
+        other_m: 0.0,
+    };
+    /// The margin for one kind.
+    pub fn for_kind(&self, kind: ObstacleKind) -> f64 {
+        match kind {
+            ObstacleKind::Wall => self.wall_m,
+            ObstacleKind::Kerb => self.kerb_m,
+            ObstacleKind::ParkedCar => self.parked_car_m,
+            ObstacleKind::Other => self.other_m,
+        }
+    }
+    /// Every margin at most `c`: for a plan from a pose already closer than the margins
+    /// to something, which then keeps that smaller margin everywhere.
+    ///
+    /// ```
+    /// use autopark::collision::Margins;
+    /// let m = Margins::default().capped(0.2);
+    /// assert_eq!((m.wall_m, m.parked_car_m), (0.2, 0.1));
+    /// ```
+    pub fn capped(&self, c: f64) -> Margins {
+        self.min(&Margins::uniform(c))
+    }
+
+    /// The smaller of two margins, kind by kind.
+    pub fn min(&self, other: &Margins) -> Margins {
+        Margins {
+            wall_m: self.wall_m.min(other.wall_m),
+            kerb_m: self.kerb_m.min(other.kerb_m),
+            parked_car_m: self.parked_car_m.min(other.parked_car_m),
+            other_m: self.other_m.min(other.other_m),
+        }
+    }
+
+    /// The same margin for every kind.
+    pub fn uniform(m: f64) -> Margins {
+        Margins {
+            wall_m: m,
+            kerb_m: m,
+            parked_car_m: m,
+            other_m: m,
+        }
+    }
+}
+
+/// One obstacle.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Obstacle {
+    /// A name for reports ("kerb", "parked car in S2", ...).
+    pub name: String,
+    /// What it is.
+    pub kind: ObstacleKind,
+    /// Its outline.
+    pub polygon: Polygon,
+}
+
+/// Where a footprint may be: inside the drivable boundary and away from the obstacles.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct World {
+    /// The drivable area; `None` means unbounded.
+    pub boundary: Option<Polygon>,
+    /// Obstacles.
+    pub obstacles: Vec<Obstacle>,
+}
+
+/// The tightest spot of a footprint: how much clearance is left over the margin, and to what.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Slack {
+    /// Smallest `distance - margin` over everything; negative means the margin is broken.
+    pub slack_m: f64,
+    /// Smallest plain distance (zero means contact).
+    pub distance_m: f64,
+    /// The obstacle index giving `slack_m`, `None` for the boundary.
+    pub obstacle: Option<usize>,
+}
+
+impl World {
+    /// Clearance of a footprint against every obstacle and the boundary.
+    pub fn slack(&self, rect: &OrientedRect, margins: &Margins) -> Slack {
+        let mut out = Slack {
+            slack_m: f64::INFINITY,
+            distance_m: f64::INFINITY,
+            obstacle: None,
+        };
+        // A lower bound of the distance from the boxes around both shapes: exact enough
+        // to skip most obstacles, and tight for long thin ones (kerbs, walls) where a
+        // bounding circle is useless.
+        let corners = rect.corners();
+        let (mut lo, mut hi) = (corners[0], corners[0]);
+        for c in &corners[1..] {
+            lo = lo.min(*c);
+            hi = hi.max(*c);
+        }
+        for (i, ob) in self.obstacles.iter().enumerate() {
+            let m = margins.for_kind(ob.kind);
+            let (olo, ohi) = (ob.polygon.aabb_min(), ob.polygon.aabb_max());
+            let gap = (olo - hi).max(lo - ohi).max(glam::DVec2::ZERO);
+            let lower = gap.length();
+            if lower - m >= out.slack_m && lower >= out.distance_m {
+                continue;
+            }
+            let d = rect_polygon_distance(rect, &ob.polygon);
+            out.distance_m = out.distance_m.min(d);
+            if d - m < out.slack_m {
+                out.slack_m = d - m;
+                out.obstacle = Some(i);
+            }
+        }
+        if let Some(b) = &self.boundary {
+            let (blo, bhi) = (b.aabb_min(), b.aabb_max());
+            let box_area = (bhi.x - blo.x) * (bhi.y - blo.y);
+            let gaps = (lo - blo).min(bhi - hi);
+            let d = if b.vertices().len() == 4
+                && (b.area() - box_area).abs() <= 1e-9 * box_area
+                && gaps.min_element() >= 0.0
+            {
+                // An axis-aligned rectangular area holding the footprint's box: the
+                // nearest boundary point is straight out from an extreme corner.
+                gaps.min_element()
+            } else {
+                let inside = b.contains(rect.center);
+                let mut d = f64::INFINITY;
+                for (a, bb) in b.edges() {
+                    for k in 0..4 {
+                        d = d.min(segment_distance(corners[k], corners[(k + 1) % 4], a, bb));
+                    }
+                }
+                if inside {
+                    d
+                } else {
+                    0.0
+                }
+            };
+            out.distance_m = out.distance_m.min(d);
+            if d - margins.wall_m < out.slack_m {
+                out.slack_m = d - margins.wall_m;
+                out.obstacle = None;
+            }
+        }
+        out
+    }
+
+    /// Whether the footprint keeps every margin.
+    pub fn is_clear(&self, rect: &OrientedRect, margins: &Margins) -> bool {
+        self.slack(rect, margins).slack_m > 0.0
+    }
+}

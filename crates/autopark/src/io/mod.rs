@@ -1,0 +1,1 @@
+//! File formats as text: the domain parses strings and readers and never opens a file.

@@ -1,0 +1,8 @@
+//! What the planner reasons about: angles, the vehicle and its footprint (Eq. 1), paths of
+//! gear runs, parking spaces, and the checked scenario with its settings.
+
+pub mod angle;
+pub mod path;
+pub mod scenario;
+pub mod space;
+pub mod vehicle;

@@ -1,0 +1,6 @@
+//! Choosing the space, route and path: the GA optimiser over the kernel's routes (Eq. 11),
+//! hybrid A* and Reeds-Shepp paths for cars that start anywhere.
+
+pub mod hybrid_astar;
+pub mod optimiser;
+pub mod rs_path;
