@@ -200,7 +200,7 @@ fn draw_distributions(file: &Path, rows: &[BatchRow]) -> Result<()> {
     init_font();
     let parked: Vec<&BatchRow> = rows
         .iter()
-        .filter(|r| r.outcome == autopark::sim::Outcome::Parked)
+        .filter(|r| r.outcome == autopark::io::run_record::Outcome::Parked)
         .collect();
     let panels: [(&str, Vec<f64>); 4] = [
         (

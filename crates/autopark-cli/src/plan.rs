@@ -4,10 +4,11 @@
 use crate::drive::{car_outline, pe};
 use crate::plot::{bounds, draw_lot, init_font, size_for};
 use anyhow::{bail, Context, Result};
+use autopark::io::run_record::{SegmentRecord, VehicleRecord, WorldRecord};
+use autopark::manoeuvre::cache::space_caches;
 use autopark::model::path::Gear;
 use autopark::model::scenario::Scenario;
-use autopark::planning::optimiser::{space_caches, GenerationRecord, OptimiserConfig, Plan};
-use autopark::sim::{SegmentRecord, VehicleRecord, WorldRecord};
+use autopark::planning::optimiser::{GenerationRecord, OptimiserConfig, Plan};
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -126,7 +127,7 @@ pub fn run(args: Args) -> Result<()> {
     let t1 = std::time::Instant::now();
     // As the simulator plans: the kernel's routes, with hybrid A* connections where
     // they cannot reach.
-    let (routes, planned) = autopark::sim::plan_from(
+    let (routes, planned) = autopark::planning::plan(
         source.as_mut(),
         &sc,
         &world,

@@ -7,8 +7,8 @@
 //! browser test can check that it ran and drew the car.
 
 use anyhow::Result;
+use autopark::io::run_record::RunRecord;
 use autopark::model::scenario::Scenario;
-use autopark::sim::RunRecord;
 use serde_json::json;
 
 const TEMPLATE: &str = include_str!("assets/report.html");

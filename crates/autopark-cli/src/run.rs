@@ -3,9 +3,11 @@
 use crate::report;
 use anyhow::{Context, Result};
 use autopark::control::TwoStageController;
+use autopark::io::run_record::RunRecord;
 use autopark::kernel::routes::KernelRoutes;
 use autopark::model::scenario::Scenario;
-use autopark::sim::{simulate, RouteSource, RunRecord, SimOptions};
+use autopark::planning::route::RouteSource;
+use autopark::sim::{simulate, SimOptions};
 use std::path::{Path, PathBuf};
 
 /// The demo scenario (the paper's movie 3), built in so `demo` runs from anywhere.

@@ -4,8 +4,8 @@
 use anyhow::{Context, Result};
 use autopark::collision::Margins;
 use autopark::control::TwoStageController;
+use autopark::io::run_record::Outcome;
 use autopark::sim::tpcap::{read, solve, tpcap_vehicle, SolveOptions, Solved};
-use autopark::sim::Outcome;
 use clap::Parser;
 use std::io::Write;
 use std::path::{Path, PathBuf};

@@ -10,15 +10,15 @@
 
 use autopark::collision::check_path;
 use autopark::kernel::routes::KernelRoutes;
+use autopark::manoeuvre::cache::{space_caches, SpaceCache};
 use autopark::manoeuvre::join::{join, join_from_any};
 use autopark::manoeuvre::quintic::Quintic;
 use autopark::model::path::Path;
 use autopark::model::scenario::Scenario;
 use autopark::model::vehicle::Pose;
-use autopark::planning::optimiser::{
-    space_caches, Optimiser, OptimiserConfig, RouteSpec, SpaceCache,
-};
-use autopark::sim::RouteSource;
+use autopark::planning::optimiser::{Optimiser, OptimiserConfig};
+use autopark::planning::route::RouteSource;
+use autopark::planning::route::RouteSpec;
 use criterion::{criterion_group, criterion_main, Criterion};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};

@@ -3,12 +3,14 @@
 
 use autopark::collision::check_path;
 use autopark::control::TwoStageController;
+use autopark::io::run_record::Outcome;
 use autopark::kernel::routes::KernelRoutes;
 use autopark::kernel::MoveKind;
+use autopark::manoeuvre::cache::space_caches;
 use autopark::model::scenario::Scenario;
 use autopark::model::vehicle::Pose;
-use autopark::planning::optimiser::space_caches;
-use autopark::sim::{simulate, ConnectScope, Outcome, RouteSource, SimOptions};
+use autopark::planning::route::{ConnectScope, RouteSource};
+use autopark::sim::{simulate, SimOptions};
 use std::collections::BTreeMap;
 
 fn load(name: &str) -> Scenario {

@@ -7,15 +7,16 @@
 
 use autopark::collision::Margins;
 use autopark::collision::{Obstacle, ObstacleKind, World};
-use autopark::control::feed_forward::Noise;
 use autopark::control::TwoStageController;
 use autopark::geometry::{OrientedRect, Polygon};
+use autopark::io::run_record::{Outcome, RunRecord};
 use autopark::kernel::routes::KernelRoutes;
+use autopark::manoeuvre::cache::{space_caches, SpaceCache};
 use autopark::model::path::Gear;
 use autopark::model::scenario::{Event, EventKind, Scenario};
 use autopark::model::vehicle::Pose;
-use autopark::planning::optimiser::{space_caches, SpaceCache};
-use autopark::sim::{simulate_with_caches, Outcome, RunRecord, SimOptions};
+use autopark::sim::faults::Noise;
+use autopark::sim::{simulate_with_caches, SimOptions};
 use glam::DVec2;
 use std::sync::OnceLock;
 
@@ -155,7 +156,7 @@ fn steering_rate_limit_30_deg_s_causes_no_contact() {
 }
 
 /// The steps of the first plan's last run of reverse gear: the final reverse manoeuvre.
-fn final_reverse(r: &RunRecord) -> Vec<&autopark::sim::SimStep> {
+fn final_reverse(r: &RunRecord) -> Vec<&autopark::io::run_record::SimStep> {
     let first: Vec<_> = r.steps.iter().filter(|s| s.plan == 0).collect();
     let end = first
         .iter()
@@ -186,7 +187,7 @@ fn target_taken_during_the_final_reverse_stops_without_contact() {
     assert!(!rev.is_empty(), "the first plan ends in reverse");
     // The last step of that manoeuvre at which the car is still clear of the space:
     // another car can take the space only while ours is not in it.
-    let clear = |s: &&&autopark::sim::SimStep| -> bool {
+    let clear = |s: &&&autopark::io::run_record::SimStep| -> bool {
         let fp = OrientedRect::footprint(&base.vehicle, Pose::new(s.x, s.y, s.theta));
         outline.slack(&fp, &Margins::ZERO).distance_m > 0.05
     };

@@ -2,12 +2,14 @@
 //! shipped `scenarios/forward-bays.toml`.
 
 use autopark::control::TwoStageController;
+use autopark::io::run_record::Outcome;
 use autopark::kernel::routes::KernelRoutes;
+use autopark::manoeuvre::cache::space_caches;
 use autopark::model::path::Gear;
 use autopark::model::scenario::{Event, EventKind, Scenario};
 use autopark::model::space::Entry;
-use autopark::planning::optimiser::space_caches;
-use autopark::sim::{simulate, ConnectScope, Outcome, RouteSource, SimOptions};
+use autopark::planning::route::{ConnectScope, RouteSource};
+use autopark::sim::{simulate, SimOptions};
 use std::collections::BTreeMap;
 
 fn load() -> Scenario {

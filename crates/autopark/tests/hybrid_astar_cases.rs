@@ -76,7 +76,7 @@ fn assert_parks(c: &TpcapCase, opts: &SolveOptions) -> Solved {
         s.record.final_error_m,
         s.record.final_error_deg
     );
-    assert_eq!(s.record.outcome, autopark::sim::Outcome::Parked);
+    assert_eq!(s.record.outcome, autopark::io::run_record::Outcome::Parked);
     println!(
         "{}: {:.2} m, {} gear runs, {} expansions, {:.1} ms, final {:.4} m",
         c.name,

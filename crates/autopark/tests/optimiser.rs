@@ -1,8 +1,10 @@
 //! The GA path optimiser on the shipped lot.
 
 use autopark::collision::{check_path, Margins};
+use autopark::manoeuvre::cache::space_caches;
 use autopark::model::scenario::Scenario;
-use autopark::planning::optimiser::{space_caches, Optimiser, OptimiserConfig, RouteSpec};
+use autopark::planning::optimiser::{Optimiser, OptimiserConfig};
+use autopark::planning::route::RouteSpec;
 
 fn load(name: &str) -> Scenario {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))

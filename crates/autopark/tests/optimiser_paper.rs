@@ -2,12 +2,12 @@
 
 use autopark::collision::{check_path, Margins};
 use autopark::kernel::routes::KernelRoutes;
+use autopark::manoeuvre::cache::{space_caches, SpaceCache};
 use autopark::model::scenario::Scenario;
 use autopark::model::vehicle::Pose;
-use autopark::planning::optimiser::{
-    space_caches, Optimiser, OptimiserConfig, Plan, RouteSpec, SpaceCache,
-};
-use autopark::sim::RouteSource;
+use autopark::planning::optimiser::{Optimiser, OptimiserConfig, Plan};
+use autopark::planning::route::RouteSource;
+use autopark::planning::route::RouteSpec;
 use std::collections::BTreeMap;
 
 fn load(name: &str) -> Scenario {

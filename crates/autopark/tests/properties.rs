@@ -13,14 +13,13 @@
 use autopark::collision::{check_path, Margins};
 use autopark::kernel::routes::KernelRoutes;
 use autopark::kernel::Kernel;
+use autopark::manoeuvre::cache::{space_caches, SpaceCache};
 use autopark::model::angle::wrap_pi;
 use autopark::model::scenario::Scenario;
 use autopark::model::vehicle::Pose;
-use autopark::planning::optimiser::{
-    space_caches, Optimiser, OptimiserConfig, Plan, PlanError, SpaceCache,
-};
+use autopark::planning::optimiser::{Optimiser, OptimiserConfig, Plan, PlanError};
+use autopark::planning::route::RouteSource;
 use autopark::sim::batch::random_start;
-use autopark::sim::RouteSource;
 use proptest::prelude::*;
 use rand::rngs::ChaCha8Rng;
 use rand::SeedableRng;
@@ -201,9 +200,9 @@ fn optimiser_plan_equal_on_one_and_two_threads() {
 /// with every kind of variation on (the event runs are driven twice).
 #[test]
 fn batch_rows_equal_on_one_and_two_threads() {
-    use autopark::control::feed_forward::Noise;
     use autopark::control::TwoStageController;
     use autopark::sim::batch::{run_batch, BatchConfig, CacheStrategy};
+    use autopark::sim::faults::Noise;
     let cfg = BatchConfig {
         runs: 2,
         seed: 21,

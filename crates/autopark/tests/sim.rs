@@ -1,9 +1,10 @@
 //! The whole loop on the shipped movie scenarios.
 
 use autopark::control::TwoStageController;
+use autopark::io::run_record::{Outcome, RunRecord};
 use autopark::kernel::routes::KernelRoutes;
 use autopark::model::scenario::Scenario;
-use autopark::sim::{simulate, Outcome, RunRecord, SimOptions};
+use autopark::sim::{simulate, SimOptions};
 
 fn load(name: &str) -> Scenario {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -74,7 +74,7 @@ fn shipped_cases_park_without_contact() {
         let d = (fin_case.position() - glam::DVec2::new(case.goal.x, case.goal.y)).length();
         let h = autopark::model::angle::heading_error(fin.theta, goal.theta).to_degrees();
         assert!(d < 0.1 && h < 2.0, "Case{n}: {d:.4} m {h:.3} deg");
-        assert_eq!(s.record.outcome, autopark::sim::Outcome::Parked);
+        assert_eq!(s.record.outcome, autopark::io::run_record::Outcome::Parked);
         // The driven steering never exceeds the TPCAP limit of 0.75 rad.
         assert!(s.track.steps().all(|st| st.phi_rad.abs() <= 0.75 + 1e-12));
         // Solution rows: strictly increasing time on the 0.05 s grid, ending where the
@@ -126,7 +126,11 @@ fn runs_turning_more_than_half_a_circle_are_driven() {
         let s = solve(&case, &car, &mut ctrl, &SolveOptions::default())
             .unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(s.contacts, 0, "{name}");
-        assert_eq!(s.record.outcome, autopark::sim::Outcome::Parked, "{name}");
+        assert_eq!(
+            s.record.outcome,
+            autopark::io::run_record::Outcome::Parked,
+            "{name}"
+        );
         let driven: f64 = s
             .track
             .steps()

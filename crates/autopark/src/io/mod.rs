@@ -1,1 +1,3 @@
 //! File formats as text: the domain parses strings and readers and never opens a file.
+
+pub mod run_record;

@@ -9,12 +9,13 @@
 use crate::collision::{Margins, World};
 use crate::geometry::OrientedRect;
 use crate::kernel::{ConnectEnd, Connection, Kernel, KernelError, LotRoute};
+use crate::manoeuvre::cache::SpaceCache;
 use crate::manoeuvre::join::MAX_START_HEADING_RAD;
 use crate::model::scenario::Scenario;
 use crate::model::vehicle::Pose;
 use crate::planning::hybrid_astar::{self, HybridOptions};
-use crate::planning::optimiser::{Lead, RouteSpec, SpaceCache, Waypoint};
-use crate::sim::{ConnectScope, RouteSource};
+use crate::planning::route::{ConnectScope, RouteSource};
+use crate::planning::route::{Lead, RouteSpec, Waypoint};
 use glam::DVec2;
 use std::collections::{BTreeMap, BTreeSet};
 

@@ -4,6 +4,7 @@
 
 pub mod arcs;
 pub mod bays;
+pub mod cache;
 pub mod feasibility;
 pub mod join;
 pub mod quintic;

@@ -3,4 +3,8 @@
 
 pub mod hybrid_astar;
 pub mod optimiser;
+pub mod planner;
+pub mod route;
 pub mod rs_path;
+
+pub use planner::plan;

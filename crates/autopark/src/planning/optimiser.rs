@@ -12,74 +12,21 @@
 //! maxima over the current population, by [`genetic::NormalisedCost`].
 
 use crate::collision::{check_path, Margins, World};
-use crate::geometry::Polygon;
+use crate::manoeuvre::cache::SpaceCache;
 use crate::manoeuvre::join::{join, join_from_any};
-use crate::manoeuvre::regions::{world_for_space, Grid, Manoeuvre};
 use crate::model::path::{Path, Segment};
-use crate::model::scenario::{Family, Scenario};
-use crate::model::space::Space;
+use crate::model::scenario::Scenario;
 use crate::model::vehicle::{Pose, Vehicle};
+use crate::planning::route::{Lead, RouteSpec};
 use genetic::{
     BinaryCrossover, BinaryLayout, BinarySpace, Coding, Field, Ga, GaConfig, NormalisedCost, Value,
 };
-use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
 /// Spacing of the steering samples of Eq. 11's third term, metres.
 pub const STEER_SAMPLE_SPACING_M: f64 = 0.5;
-/// Grid step of the ready-for-parking points the GA chooses from, metres.
-pub const RFP_STEP_M: f64 = 0.25;
 /// Bits per waypoint coordinate.
 const WAYPOINT_BITS: u32 = 5;
-
-/// An aisle region a route passes through: the car crosses it at some point inside.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Waypoint {
-    /// The region's centre pose (heading along the aisle).
-    pub center: Pose,
-    /// Half size of the box the GA may move the point in, along and across the heading.
-    pub half_extent: DVec2,
-}
-
-/// A route to one space, as the optimiser needs it: the regions to cross, in order.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-pub struct RouteSpec {
-    /// Target space id.
-    pub space: String,
-    /// The kernel's transition names, for reports.
-    pub transitions: Vec<String>,
-    /// Regions crossed between the start and the ready-for-parking region.
-    pub waypoints: Vec<Waypoint>,
-    /// A fixed path from the start, planned outside the paper's pieces (the kernel's
-    /// `connect_k`, hybrid A*): when present, the waypoints and the GA's
-    /// ready-for-parking point are not used.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub lead: Option<Lead>,
-}
-
-/// A route's fixed first part (see [`RouteSpec::lead`]).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Lead {
-    /// From the start pose to a ready-for-parking pose, or to the goal.
-    pub path: Path,
-    /// The space's manoeuvre from where `path` ends, or `None` when `path` ends parked.
-    pub manoeuvre: Option<Path>,
-    /// Margins the lead was planned with when smaller than the optimiser's (a start
-    /// already closer than those to something); the whole route is checked with them.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub margins: Option<Margins>,
-}
-
-impl Lead {
-    /// The whole path: the lead, then the manoeuvre, runs of one gear merged.
-    pub fn full_path(&self) -> Path {
-        let mut p = self.path.clone();
-        if let Some(m) = &self.manoeuvre {
-            p.extend(m.clone());
-        }
-        crate::manoeuvre::arcs::merge_runs(p)
-    }
-}
 
 /// Why a decoded chromosome is infeasible.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -210,49 +157,6 @@ impl OptimiserConfig {
             generations: sc.planner.generations,
             weights: sc.planner.weights,
             seed: sc.seed,
-        }
-    }
-}
-
-/// Everything per space that does not change between plans: its manoeuvre from every
-/// ready-for-parking point, computed once.
-#[derive(Debug, Clone)]
-pub struct SpaceCache {
-    /// Space id.
-    pub space: String,
-    /// Ready-for-parking start poses (world) and the manoeuvre from each.
-    pub entries: Vec<(Pose, Path)>,
-    /// Outlines of the obstacles the manoeuvres were checked against; a world with any
-    /// other obstacle makes the optimiser check them again.
-    pub checked_against: Vec<Polygon>,
-}
-
-impl SpaceCache {
-    /// Computes the ready-for-parking points of `space` on a [`RFP_STEP_M`] grid.
-    pub fn new(scenario: &Scenario, world: &World, space: &Space, family: Family) -> SpaceCache {
-        let m = Manoeuvre::new(&scenario.vehicle, &scenario.margins, world, space, family);
-        let grid = Grid {
-            step_m: RFP_STEP_M,
-            ..Grid::default()
-        };
-        let mut entries = Vec::new();
-        for y in grid.ys() {
-            for x in grid.xs() {
-                if let Ok(path) = m.try_from(DVec2::new(x, y)) {
-                    entries.push((
-                        space.local_to_world(
-                            &scenario.vehicle,
-                            Pose::new(x, y, space.approach_heading_local()),
-                        ),
-                        path,
-                    ));
-                }
-            }
-        }
-        SpaceCache {
-            space: space.id.clone(),
-            entries,
-            checked_against: world.obstacles.iter().map(|o| o.polygon.clone()).collect(),
         }
     }
 }
@@ -630,17 +534,4 @@ impl<'a> Optimiser<'a> {
             Err(why) => Err(PlanError::NoFeasiblePath(format!("{why:?}"))),
         }
     }
-}
-
-/// Caches for every space of a scenario (occupied ones included: they may be freed).
-pub fn space_caches(scenario: &Scenario) -> Vec<SpaceCache> {
-    use rayon::prelude::*;
-    scenario
-        .spaces
-        .par_iter()
-        .map(|s| {
-            let w = world_for_space(scenario, s);
-            SpaceCache::new(scenario, &w, s, scenario.planner.family)
-        })
-        .collect()
 }

@@ -13,16 +13,17 @@
 //! it stands, so a shared cache can only cost plans, never contact.
 
 use crate::collision::{Margins, Obstacle, ObstacleKind, World};
-use crate::control::feed_forward::Noise;
 use crate::control::TwoStageController;
 use crate::geometry::OrientedRect;
+use crate::io::run_record::{Outcome, RunRecord};
 use crate::kernel::routes::KernelRoutes;
 use crate::kernel::Kernel;
+use crate::manoeuvre::cache::SpaceCache;
 use crate::manoeuvre::regions::world_for_space;
 use crate::model::scenario::{Event, EventKind, Scenario};
 use crate::model::vehicle::Pose;
-use crate::planning::optimiser::SpaceCache;
-use crate::sim::{simulate_with_caches, Outcome, RunRecord, SimOptions};
+use crate::sim::faults::Noise;
+use crate::sim::{simulate_with_caches, SimOptions};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};

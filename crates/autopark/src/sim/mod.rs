@@ -9,258 +9,25 @@
 
 use crate::collision::swept::check_segment;
 use crate::collision::{check_path, Margins, World};
-use crate::control::feed_forward::{track_path_ff_with, Faults, Noise};
-use crate::control::{StepRecord, TrackOptions, TwoStageController};
+use crate::control::feed_forward::track_path_ff_with;
+use crate::control::{TrackOptions, TwoStageController};
 use crate::geometry::OrientedRect;
-use crate::model::path::{Gear, Path, Segment};
-use crate::model::scenario::{EventKind, Scenario};
-use crate::model::vehicle::Pose;
-use crate::planning::optimiser::{
-    space_caches, GenerationRecord, Optimiser, OptimiserConfig, Plan, RouteSpec,
+use crate::io::run_record::{
+    EventRecord, MarkingRecord, Outcome, PlanRecord, RunRecord, SegmentRecord, SimStep,
+    SpaceRecord, VehicleRecord, WorldRecord,
 };
+use crate::manoeuvre::cache::space_caches;
+use crate::model::path::Segment;
+use crate::model::scenario::{EventKind, Scenario};
+use crate::planning::optimiser::{OptimiserConfig, Plan};
+use crate::planning::route::RouteSource;
+use crate::sim::faults::{Faults, Noise};
 pub mod batch;
+pub mod faults;
 pub mod tpcap;
 
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
-
-/// How a run ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Outcome {
-    /// Within tolerance inside a free space.
-    Parked,
-    /// Gave up, with a reason.
-    Failed,
-    /// Ran out of simulated time.
-    Timeout,
-}
-
-/// One event as it happened.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct EventRecord {
-    /// Time, s.
-    pub t: f64,
-    /// `occupy`, `obstacle`, `replan`, `parked`, `failed`.
-    pub kind: String,
-    /// What, in words.
-    pub detail: String,
-}
-
-/// The vehicle as `run.json` reports it.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct VehicleRecord {
-    /// Length, m.
-    pub length: f64,
-    /// Width, m.
-    pub width: f64,
-    /// Wheelbase, m.
-    pub wheelbase: f64,
-    /// Front overhang, m.
-    pub front_overhang: f64,
-    /// Rear overhang, m.
-    pub rear_overhang: f64,
-    /// Steering limit, degrees.
-    pub phi_max_deg: f64,
-}
-
-/// Obstacles as they stood at the end of the run.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct WorldRecord {
-    /// Every obstacle polygon (occupied spaces included) as `[x, y]` vertices.
-    pub obstacles: Vec<Vec<[f64; 2]>>,
-}
-
-/// One plan made during the run.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct PlanRecord {
-    /// Time it was made, s.
-    pub t: f64,
-    /// Target space.
-    pub space: String,
-    /// Route transitions.
-    pub route: Vec<String>,
-    /// D, m.
-    pub length_m: f64,
-    /// N_g.
-    pub gear_changes: usize,
-    /// Sum |phi|, rad.
-    pub steer_sum_rad: f64,
-    /// Fitness.
-    pub fitness: f64,
-    /// Segments: gear and poses `[x, y, theta]`.
-    pub segments: Vec<SegmentRecord>,
-    /// GA history.
-    pub history: Vec<GenerationRecord>,
-    /// Planning wall time, ms.
-    pub plan_ms: f64,
-}
-
-/// A segment of a plan.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct SegmentRecord {
-    /// Gear.
-    pub gear: Gear,
-    /// Poses `[x, y, theta]`.
-    pub poses: Vec<[f64; 3]>,
-}
-
-impl SegmentRecord {
-    /// The segments of a path, poses thinned to one every `every` samples (ends kept).
-    pub fn from_path(path: &Path, every: usize) -> Vec<SegmentRecord> {
-        path.segments
-            .iter()
-            .map(|s| {
-                let n = s.points.len();
-                SegmentRecord {
-                    gear: s.gear,
-                    poses: s
-                        .points
-                        .iter()
-                        .enumerate()
-                        .filter(|(i, _)| i % every.max(1) == 0 || *i + 1 == n)
-                        .map(|(_, p)| [p.pose.x, p.pose.y, p.pose.theta])
-                        .collect(),
-                }
-            })
-            .collect()
-    }
-}
-
-/// One simulation step.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct SimStep {
-    /// Time, s.
-    pub t: f64,
-    /// Rear-axle x, m.
-    pub x: f64,
-    /// Rear-axle y, m.
-    pub y: f64,
-    /// Heading, rad.
-    pub theta: f64,
-    /// Steering, rad.
-    pub phi: f64,
-    /// Speed, m/s.
-    pub v: f64,
-    /// Gear.
-    pub gear: Gear,
-    /// Index of the plan being driven.
-    pub plan: usize,
-    /// Index of the segment of that plan being driven (past the plan's segments: an
-    /// end correction).
-    pub segment: usize,
-    /// Distance to the steering goal, m.
-    pub d_e: f64,
-    /// u1, rad.
-    pub u1: f64,
-    /// u2, rad.
-    pub u2: f64,
-}
-
-/// The kernel's marking at a time: tokens by place name.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct MarkingRecord {
-    /// Time, s.
-    pub t: f64,
-    /// Tokens by place.
-    pub tokens: BTreeMap<String, u32>,
-}
-
-/// Everything a run did: what `run.json` holds.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RunRecord {
-    /// Scenario name.
-    pub scenario: String,
-    /// How it ended.
-    pub outcome: Outcome,
-    /// Why it failed or timed out (empty when parked).
-    pub reason: String,
-    /// The space parked in (or last targeted).
-    pub space: Option<String>,
-    /// Re-plans after the first plan.
-    pub replans: usize,
-    /// Gear changes driven (runs of one gear over the whole run).
-    pub gear_changes: usize,
-    /// Distance driven, m.
-    pub length_m: f64,
-    /// Steps whose footprint touched an obstacle.
-    pub collisions: usize,
-    /// Final distance from the goal, m.
-    pub final_error_m: f64,
-    /// Final heading error, degrees.
-    pub final_error_deg: f64,
-    /// Events as they happened.
-    pub events: Vec<EventRecord>,
-    /// The vehicle.
-    pub vehicle: VehicleRecord,
-    /// The obstacles at the end.
-    pub world: WorldRecord,
-    /// Space outlines by id, with their occupancy at the end.
-    pub spaces: Vec<SpaceRecord>,
-    /// Every plan, in order (the last one is the one driven to the end).
-    pub plans: Vec<PlanRecord>,
-    /// The kernel's marking each time it changed.
-    pub markings: Vec<MarkingRecord>,
-    /// Every step.
-    pub steps: Vec<SimStep>,
-    /// Wall time of the whole run, ms.
-    pub wall_ms: f64,
-}
-
-/// A space in the record.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct SpaceRecord {
-    /// Id.
-    pub id: String,
-    /// Corners `[x, y]`.
-    pub corners: Vec<[f64; 2]>,
-    /// Occupied at the end.
-    pub occupied: bool,
-    /// When it became occupied during the run, s.
-    pub occupied_at_s: Option<f64>,
-}
-
-/// Which free spaces [`RouteSource::connect_routes`] searches connections to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum ConnectScope {
-    /// The free spaces the paper's routes do not reach.
-    Unreachable,
-    /// Any free space (the paper's routes gave no feasible plan).
-    All,
-}
-
-/// Where routes come from: the decision kernel (or a stand-in for tests).
-pub trait RouteSource {
-    /// Routes from `pose` to every free space, given which spaces are occupied.
-    fn routes(
-        &mut self,
-        scenario: &Scenario,
-        pose: Pose,
-        occupied: &BTreeMap<String, bool>,
-    ) -> Vec<RouteSpec>;
-    /// Routes through free-space connections (the kernel's `connect_k`): for the free
-    /// spaces the last [`routes`](Self::routes) could not reach, or, asked for when those
-    /// routes give no feasible plan, for any free space. `world` is the world as it
-    /// stands, `caches` the spaces' manoeuvres. None by default.
-    fn connect_routes(
-        &mut self,
-        _scenario: &Scenario,
-        _world: &World,
-        _caches: &[crate::planning::optimiser::SpaceCache],
-        _pose: Pose,
-        _occupied: &BTreeMap<String, bool>,
-        _scope: ConnectScope,
-    ) -> Vec<RouteSpec> {
-        Vec::new()
-    }
-    /// The marking to record: tokens by place name.
-    fn marking(
-        &self,
-        scenario: &Scenario,
-        pose: Pose,
-        occupied: &BTreeMap<String, bool>,
-    ) -> BTreeMap<String, u32>;
-}
 
 /// Simulation settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -306,7 +73,7 @@ pub fn simulate(
 }
 
 /// [`simulate`] with the per-space manoeuvre caches given (see
-/// [`crate::planning::optimiser::SpaceCache`]), so that many runs on one lot can share them. Caches
+/// [`crate::manoeuvre::cache::SpaceCache`]), so that many runs on one lot can share them. Caches
 /// computed with fewer obstacles than the run meets are still safe: every decoded path is
 /// checked against the world as it stands.
 pub fn simulate_with_caches(
@@ -314,7 +81,7 @@ pub fn simulate_with_caches(
     controller: &mut TwoStageController,
     source: &mut dyn RouteSource,
     opts: &SimOptions,
-    caches: Vec<crate::planning::optimiser::SpaceCache>,
+    caches: Vec<crate::manoeuvre::cache::SpaceCache>,
 ) -> RunRecord {
     let wall = std::time::Instant::now();
     let vehicle = scenario.vehicle;
@@ -360,7 +127,8 @@ pub fn simulate_with_caches(
         let t0 = std::time::Instant::now();
         let mut cfg = OptimiserConfig::from_scenario(&sc);
         cfg.seed = cfg.seed.wrapping_add(plans.len() as u64);
-        let (routes, planned) = plan_from(source, &sc, &world, &caches, pose, &occupied, &cfg);
+        let (routes, planned) =
+            crate::planning::plan(source, &sc, &world, &caches, pose, &occupied, &cfg);
         let plan: Plan = match planned {
             Ok(p) => p,
             Err(e) => {
@@ -662,89 +430,3 @@ pub fn simulate_with_caches(
         wall_ms: wall.elapsed().as_secs_f64() * 1e3,
     }
 }
-
-/// Plans from `pose` as the simulator does: over the source's routes plus connections to
-/// the free spaces they do not reach; when none of those gives a feasible path (the car
-/// off the aisle, facing away, part-way into a space), over connections to any free
-/// space. Returns the routes the plan was chosen from, and the plan.
-pub fn plan_from(
-    source: &mut dyn RouteSource,
-    scenario: &Scenario,
-    world: &World,
-    caches: &[crate::planning::optimiser::SpaceCache],
-    pose: Pose,
-    occupied: &BTreeMap<String, bool>,
-    cfg: &OptimiserConfig,
-) -> (
-    Vec<RouteSpec>,
-    Result<Plan, crate::planning::optimiser::PlanError>,
-) {
-    let mut routes = source.routes(scenario, pose, occupied);
-    routes.extend(source.connect_routes(
-        scenario,
-        world,
-        caches,
-        pose,
-        occupied,
-        ConnectScope::Unreachable,
-    ));
-    let opt = Optimiser::new(&scenario.vehicle, &scenario.margins, world, caches);
-    match opt.plan(pose, &routes, cfg) {
-        Ok(p) => (routes, Ok(p)),
-        Err(e) => {
-            let connected =
-                source.connect_routes(scenario, world, caches, pose, occupied, ConnectScope::All);
-            if connected.is_empty() {
-                (routes, Err(e))
-            } else {
-                let p = opt.plan(pose, &connected, cfg);
-                (connected, p)
-            }
-        }
-    }
-}
-
-/// A route source without a kernel: one direct route (no aisle waypoints) to every free
-/// space. For tests and for lots too small for a net.
-pub struct DirectRoutes;
-
-impl RouteSource for DirectRoutes {
-    fn routes(
-        &mut self,
-        scenario: &Scenario,
-        _pose: Pose,
-        occupied: &BTreeMap<String, bool>,
-    ) -> Vec<RouteSpec> {
-        scenario
-            .spaces
-            .iter()
-            .filter(|s| !occupied.get(&s.id).copied().unwrap_or(s.occupied))
-            .map(|s| RouteSpec {
-                space: s.id.clone(),
-                transitions: vec![format!("approach_{}", s.id), format!("park_{}", s.id)],
-                waypoints: vec![],
-                lead: None,
-            })
-            .collect()
-    }
-    fn marking(
-        &self,
-        scenario: &Scenario,
-        _pose: Pose,
-        occupied: &BTreeMap<String, bool>,
-    ) -> BTreeMap<String, u32> {
-        scenario
-            .spaces
-            .iter()
-            .map(|s| {
-                (
-                    format!("Free_{}", s.id),
-                    u32::from(!occupied.get(&s.id).copied().unwrap_or(s.occupied)),
-                )
-            })
-            .collect()
-    }
-}
-
-/// Keeps the step record type reachable for users of this module.
-pub type ControllerStep = StepRecord;

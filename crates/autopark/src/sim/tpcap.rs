@@ -20,13 +20,13 @@ use crate::control::feed_forward::track_path_ff;
 use crate::control::{ControllerError, Tolerance, TrackOptions, TrackRun, TwoStageController};
 use crate::geometry::polygon::PolygonError;
 use crate::geometry::Polygon;
-use crate::model::angle::heading_error;
-use crate::model::vehicle::{Pose, Vehicle};
-use crate::planning::hybrid_astar::{self, HybridOptions, HybridPlan, PlanError};
-use crate::sim::{
+use crate::io::run_record::{
     EventRecord, Outcome, PlanRecord, RunRecord, SegmentRecord, SimStep, SpaceRecord,
     VehicleRecord, WorldRecord,
 };
+use crate::model::angle::heading_error;
+use crate::model::vehicle::{Pose, Vehicle};
+use crate::planning::hybrid_astar::{self, HybridOptions, HybridPlan, PlanError};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;

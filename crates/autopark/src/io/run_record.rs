@@ -1,0 +1,203 @@
+//! What `run.json` holds: the records of a run, a plan and its steps. Plain data,
+//! serialised in a stable order; built from the domain's types by the `From` impls here.
+
+use crate::model::path::{Gear, Path};
+use crate::planning::optimiser::GenerationRecord;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Outcome {
+    /// Within tolerance inside a free space.
+    Parked,
+    /// Gave up, with a reason.
+    Failed,
+    /// Ran out of simulated time.
+    Timeout,
+}
+
+/// One event as it happened.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EventRecord {
+    /// Time, s.
+    pub t: f64,
+    /// `occupy`, `obstacle`, `replan`, `parked`, `failed`.
+    pub kind: String,
+    /// What, in words.
+    pub detail: String,
+}
+
+/// The vehicle as `run.json` reports it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct VehicleRecord {
+    /// Length, m.
+    pub length: f64,
+    /// Width, m.
+    pub width: f64,
+    /// Wheelbase, m.
+    pub wheelbase: f64,
+    /// Front overhang, m.
+    pub front_overhang: f64,
+    /// Rear overhang, m.
+    pub rear_overhang: f64,
+    /// Steering limit, degrees.
+    pub phi_max_deg: f64,
+}
+
+/// Obstacles as they stood at the end of the run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WorldRecord {
+    /// Every obstacle polygon (occupied spaces included) as `[x, y]` vertices.
+    pub obstacles: Vec<Vec<[f64; 2]>>,
+}
+
+/// One plan made during the run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlanRecord {
+    /// Time it was made, s.
+    pub t: f64,
+    /// Target space.
+    pub space: String,
+    /// Route transitions.
+    pub route: Vec<String>,
+    /// D, m.
+    pub length_m: f64,
+    /// N_g.
+    pub gear_changes: usize,
+    /// Sum |phi|, rad.
+    pub steer_sum_rad: f64,
+    /// Fitness.
+    pub fitness: f64,
+    /// Segments: gear and poses `[x, y, theta]`.
+    pub segments: Vec<SegmentRecord>,
+    /// GA history.
+    pub history: Vec<GenerationRecord>,
+    /// Planning wall time, ms.
+    pub plan_ms: f64,
+}
+
+/// A segment of a plan.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SegmentRecord {
+    /// Gear.
+    pub gear: Gear,
+    /// Poses `[x, y, theta]`.
+    pub poses: Vec<[f64; 3]>,
+}
+
+impl SegmentRecord {
+    /// The segments of a path, poses thinned to one every `every` samples (ends kept).
+    pub fn from_path(path: &Path, every: usize) -> Vec<SegmentRecord> {
+        path.segments
+            .iter()
+            .map(|s| {
+                let n = s.points.len();
+                SegmentRecord {
+                    gear: s.gear,
+                    poses: s
+                        .points
+                        .iter()
+                        .enumerate()
+                        .filter(|(i, _)| i % every.max(1) == 0 || *i + 1 == n)
+                        .map(|(_, p)| [p.pose.x, p.pose.y, p.pose.theta])
+                        .collect(),
+                }
+            })
+            .collect()
+    }
+}
+
+/// One simulation step.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SimStep {
+    /// Time, s.
+    pub t: f64,
+    /// Rear-axle x, m.
+    pub x: f64,
+    /// Rear-axle y, m.
+    pub y: f64,
+    /// Heading, rad.
+    pub theta: f64,
+    /// Steering, rad.
+    pub phi: f64,
+    /// Speed, m/s.
+    pub v: f64,
+    /// Gear.
+    pub gear: Gear,
+    /// Index of the plan being driven.
+    pub plan: usize,
+    /// Index of the segment of that plan being driven (past the plan's segments: an
+    /// end correction).
+    pub segment: usize,
+    /// Distance to the steering goal, m.
+    pub d_e: f64,
+    /// u1, rad.
+    pub u1: f64,
+    /// u2, rad.
+    pub u2: f64,
+}
+
+/// The kernel's marking at a time: tokens by place name.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MarkingRecord {
+    /// Time, s.
+    pub t: f64,
+    /// Tokens by place.
+    pub tokens: BTreeMap<String, u32>,
+}
+
+/// Everything a run did: what `run.json` holds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunRecord {
+    /// Scenario name.
+    pub scenario: String,
+    /// How it ended.
+    pub outcome: Outcome,
+    /// Why it failed or timed out (empty when parked).
+    pub reason: String,
+    /// The space parked in (or last targeted).
+    pub space: Option<String>,
+    /// Re-plans after the first plan.
+    pub replans: usize,
+    /// Gear changes driven (runs of one gear over the whole run).
+    pub gear_changes: usize,
+    /// Distance driven, m.
+    pub length_m: f64,
+    /// Steps whose footprint touched an obstacle.
+    pub collisions: usize,
+    /// Final distance from the goal, m.
+    pub final_error_m: f64,
+    /// Final heading error, degrees.
+    pub final_error_deg: f64,
+    /// Events as they happened.
+    pub events: Vec<EventRecord>,
+    /// The vehicle.
+    pub vehicle: VehicleRecord,
+    /// The obstacles at the end.
+    pub world: WorldRecord,
+    /// Space outlines by id, with their occupancy at the end.
+    pub spaces: Vec<SpaceRecord>,
+    /// Every plan, in order (the last one is the one driven to the end).
+    pub plans: Vec<PlanRecord>,
+    /// The kernel's marking each time it changed.
+    pub markings: Vec<MarkingRecord>,
+    /// Every step.
+    pub steps: Vec<SimStep>,
+    /// Wall time of the whole run, ms.
+    pub wall_ms: f64,
+}
+
+/// A space in the record.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SpaceRecord {
+    /// Id.
+    pub id: String,
+    /// Corners `[x, y]`.
+    pub corners: Vec<[f64; 2]>,
+    /// Occupied at the end.
+    pub occupied: bool,
+    /// When it became occupied during the run, s.
+    pub occupied_at_s: Option<f64>,
+}

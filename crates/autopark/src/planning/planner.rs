@@ -1,0 +1,51 @@
+//! The planner's one entry point: the kernel's routes, connections where they do not reach,
+//! and the GA over them. The simulator and `autopark plan` both plan through it.
+
+use crate::collision::World;
+use crate::manoeuvre::cache::SpaceCache;
+use crate::model::scenario::Scenario;
+use crate::model::vehicle::Pose;
+use crate::planning::optimiser::{Optimiser, OptimiserConfig, Plan};
+use crate::planning::route::{ConnectScope, RouteSource, RouteSpec};
+use std::collections::BTreeMap;
+
+/// Plans from `pose` as the simulator does: over the source's routes plus connections to
+/// the free spaces they do not reach; when none of those gives a feasible path (the car
+/// off the aisle, facing away, part-way into a space), over connections to any free
+/// space. Returns the routes the plan was chosen from, and the plan.
+pub fn plan(
+    source: &mut dyn RouteSource,
+    scenario: &Scenario,
+    world: &World,
+    caches: &[SpaceCache],
+    pose: Pose,
+    occupied: &BTreeMap<String, bool>,
+    cfg: &OptimiserConfig,
+) -> (
+    Vec<RouteSpec>,
+    Result<Plan, crate::planning::optimiser::PlanError>,
+) {
+    let mut routes = source.routes(scenario, pose, occupied);
+    routes.extend(source.connect_routes(
+        scenario,
+        world,
+        caches,
+        pose,
+        occupied,
+        ConnectScope::Unreachable,
+    ));
+    let opt = Optimiser::new(&scenario.vehicle, &scenario.margins, world, caches);
+    match opt.plan(pose, &routes, cfg) {
+        Ok(p) => (routes, Ok(p)),
+        Err(e) => {
+            let connected =
+                source.connect_routes(scenario, world, caches, pose, occupied, ConnectScope::All);
+            if connected.is_empty() {
+                (routes, Err(e))
+            } else {
+                let p = opt.plan(pose, &connected, cfg);
+                (connected, p)
+            }
+        }
+    }
+}
