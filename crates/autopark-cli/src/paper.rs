@@ -8,7 +8,6 @@
 
 use crate::plot::{bounds, draw_lot, init_font, size_for};
 use anyhow::{anyhow, Context, Result};
-use autopark::control::feed_forward::track_path_ff;
 use autopark::control::{seek_goal, DriveOptions, TrackOptions, TwoStageController};
 use autopark::manoeuvre::quintic::Quintic;
 use autopark::manoeuvre::regions::{region_map, world_for_space, Grid, Manoeuvre};
@@ -418,11 +417,19 @@ fn fig22(path: &Path) -> Result<String> {
             start,
             &reference,
             &TrackOptions::default(),
+            &mut autopark::control::Ideal,
         )
         .map_err(|e| anyhow!("{e}"))?;
         let mut c2 = TwoStageController::paper_unoptimised();
-        let ff = track_path_ff(&mut c2, &car, start, &reference, &TrackOptions::default())
-            .map_err(|e| anyhow!("{e}"))?;
+        let ff = autopark::control::track_path(
+            &mut c2,
+            &car,
+            start,
+            &reference,
+            &TrackOptions::feed_forward(),
+            &mut autopark::control::Ideal,
+        )
+        .map_err(|e| anyhow!("{e}"))?;
         let _ = write!(
             nums,
             "from ({x}, {y}, {th} deg): fuzzy tracker final {:.3} m / {:.2} deg after {} correction(s), max deviation {:.3} m; feed-forward + fuzzy final {:.3} m / {:.2} deg; ",

@@ -2,7 +2,6 @@
 //! the one path tracker, goal seeking and GA tuning of the membership functions
 //! (Eqs. 16-18).
 
-pub mod feed_forward;
 pub mod goal_seek;
 pub mod rules;
 pub mod tracker;
@@ -14,7 +13,7 @@ pub use rules::{
     combined_engine, distance_terms, rule_texts, seven_terms, ANGLE_RANGE_DEG, ANGLE_TERMS,
     DISTANCE_RANGE_M, DISTANCE_TERMS, PHI_RANGE_DEG, TABLE1, TABLE2,
 };
-pub use tracker::{track_path, SegmentRun, TrackOptions, TrackRun};
+pub use tracker::{track_path, Ideal, Plant, SegmentRun, TrackOptions, TrackRun};
 pub use two_stage::{
     control_inputs, ControlInputs, ControllerError, StageOutputs, Steering, TwoStageController,
 };

@@ -1,4 +1,5 @@
-//! Path tracking: a moving look-ahead goal on the reference, one segment at a time.
+//! Path tracking, one gear run at a time: pure fuzzy pursuit of a moving look-ahead goal,
+//! or curvature feed-forward with the fuzzy controller as feedback.
 //!
 //! For each segment the steering goal is the point `look_ahead_m` of arc length
 //! ahead of the car's projection on the reference, carrying the reference's
@@ -29,9 +30,20 @@
 //!
 //! The deviation reported is the largest distance of the rear axle from the
 //! reference polyline, over the path's own segments (not the corrections).
+//!
+//! # Curvature feed-forward (`feed_forward`)
+//!
+//! The reference paths are kinematically exact for Eq. 1, so the steering that drives a
+//! car lying on the path is known: `atan(l kappa)` at its projection. The fuzzy controller
+//! supplies the correction: its answer for the car toward the look-ahead goal, minus its
+//! answer for a car standing on the reference at the projection toward the same goal. On
+//! the path the correction is zero and the car follows the plan exactly, off the path the
+//! fuzzy rules pull it back. Pure fuzzy pursuit lags on the short full-lock moves of the
+//! arcs family, which are shorter than the distance the closed loop needs to settle, so
+//! the simulator drives with feed-forward.
 
 use super::goal_seek::{DriveOptions, StepRecord, Tolerance};
-use super::{ControllerError, TwoStageController};
+use super::two_stage::{ControllerError, Steering, TwoStageController};
 use crate::model::angle::{heading_error, wrap_pi};
 use crate::model::path::{Gear, Path, Segment};
 use crate::model::vehicle::{Pose, Vehicle};
@@ -57,6 +69,10 @@ pub struct TrackOptions {
     pub max_corrections: usize,
     /// How far each correction drives away from the end before coming back, metres.
     pub correction_length_m: f64,
+    /// Steer by curvature feed-forward with the fuzzy controller as feedback (see the
+    /// module docs) instead of pure fuzzy pursuit.
+    #[serde(default)]
+    pub feed_forward: bool,
 }
 
 impl Default for TrackOptions {
@@ -69,7 +85,44 @@ impl Default for TrackOptions {
             heading_point_fraction: 0.0,
             max_corrections: 4,
             correction_length_m: 4.0,
+            feed_forward: false,
         }
+    }
+}
+
+impl TrackOptions {
+    /// Curvature feed-forward with fuzzy feedback and no end corrections: what the
+    /// simulator drives plans with (a drive that ends outside tolerance plans again
+    /// instead of correcting).
+    pub fn feed_forward() -> Self {
+        TrackOptions {
+            feed_forward: true,
+            max_corrections: 0,
+            ..TrackOptions::default()
+        }
+    }
+}
+
+/// The car as the tracker meets it: the pose its sensor reports and the steering its
+/// wheels take for a command. The motion itself is Eq. 1 ([`Vehicle::step_exact`]).
+pub trait Plant {
+    /// The pose as measured, for the true pose `pose`.
+    fn measure(&mut self, pose: Pose) -> Pose;
+    /// The steering the wheels take for the command `phi_cmd_rad` over a step of
+    /// `dt_secs`, within the lock `phi_max_rad`.
+    fn actuate(&mut self, phi_cmd_rad: f64, dt_secs: f64, phi_max_rad: f64) -> f64;
+}
+
+/// A plant that measures exactly and steers as commanded (within the lock).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Ideal;
+
+impl Plant for Ideal {
+    fn measure(&mut self, pose: Pose) -> Pose {
+        pose
+    }
+    fn actuate(&mut self, phi_cmd_rad: f64, _dt_secs: f64, phi_max_rad: f64) -> f64 {
+        phi_cmd_rad.clamp(-phi_max_rad, phi_max_rad)
     }
 }
 
@@ -118,13 +171,17 @@ impl TrackRun {
     }
 }
 
-/// Tracks `path` from `start` (normally the path's start pose) with the controller.
+/// Tracks `path` from `start` (normally the path's start pose) with the controller, one
+/// gear run at a time, stopping at every gear change; then up to `opts.max_corrections`
+/// end corrections. The only path tracker: `opts.feed_forward` selects the steering law,
+/// `plant` what the controller sees and what the wheels do.
 pub fn track_path(
     ctrl: &mut TwoStageController,
     vehicle: &Vehicle,
     start: Pose,
     path: &Path,
     opts: &TrackOptions,
+    plant: &mut dyn Plant,
 ) -> Result<TrackRun, ControllerError> {
     let cruise = opts.drive.validate(vehicle)?;
     let ft = opts.final_tolerance;
@@ -151,8 +208,8 @@ pub fn track_path(
             continue;
         }
         let tol = if k + 1 == n { ft } else { opts.drive.tolerance };
-        runs.push(track_segment(
-            ctrl, vehicle, &mut pose, &mut t, seg, tol, cruise, opts,
+        runs.push(follow(
+            ctrl, vehicle, &mut pose, &mut t, seg, tol, cruise, opts, plant,
         )?);
     }
     let end = path.end().unwrap_or(start);
@@ -180,7 +237,9 @@ pub fn track_path(
         let out = Segment::line(on_line, out_len, final_gear.flip(), 0.05);
         let back = Segment::line(turn, d, final_gear, 0.05);
         for (seg, tol) in [(out, opts.drive.tolerance), (back, ft)] {
-            let mut r = track_segment(ctrl, vehicle, &mut pose, &mut t, &seg, tol, cruise, opts)?;
+            let mut r = follow(
+                ctrl, vehicle, &mut pose, &mut t, &seg, tol, cruise, opts, plant,
+            )?;
             r.correction = true;
             runs.push(r);
         }
@@ -196,8 +255,9 @@ pub fn track_path(
     })
 }
 
+/// One gear run by the chosen steering law.
 #[allow(clippy::too_many_arguments)]
-fn track_segment(
+fn follow(
     ctrl: &mut TwoStageController,
     vehicle: &Vehicle,
     pose: &mut Pose,
@@ -206,6 +266,26 @@ fn track_segment(
     tol: Tolerance,
     cruise: f64,
     opts: &TrackOptions,
+    plant: &mut dyn Plant,
+) -> Result<SegmentRun, ControllerError> {
+    if opts.feed_forward {
+        feed_forward_segment(ctrl, vehicle, pose, t, seg, tol, cruise, opts, plant)
+    } else {
+        pursue_segment(ctrl, vehicle, pose, t, seg, tol, cruise, opts, plant)
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn pursue_segment(
+    ctrl: &mut TwoStageController,
+    vehicle: &Vehicle,
+    pose: &mut Pose,
+    t: &mut f64,
+    seg: &Segment,
+    tol: Tolerance,
+    cruise: f64,
+    opts: &TrackOptions,
+    plant: &mut dyn Plant,
 ) -> Result<SegmentRun, ControllerError> {
     let len = seg.length_m();
     let end = seg.end().unwrap_or(*pose);
@@ -220,7 +300,7 @@ fn track_segment(
             seg.pose_at(s.min(len)).unwrap_or(end)
         }
     };
-    let record = |pose: Pose, t: f64, phi: f64, v: f64, s: &super::Steering| StepRecord {
+    let record = |pose: Pose, t: f64, phi: f64, v: f64, s: &Steering| StepRecord {
         t,
         pose,
         phi_rad: phi,
@@ -232,18 +312,19 @@ fn track_segment(
         theta_e_rad: s.theta_e_rad,
     };
     for _ in 0..opts.drive.max_steps {
-        let here = pose.position();
-        max_dev = max_dev.max(seg.distance_to(here));
+        let seen = plant.measure(*pose);
+        let here = seen.position();
+        max_dev = max_dev.max(seg.distance_to(pose.position()));
         let (s_car, _) = seg.project(here, &mut j, 60);
-        let along = gear.sign() * pose.to_local(&end).x;
+        let along = gear.sign() * seen.to_local(&end).x;
         if along >= 0.0 && len - s_car < opts.look_ahead_m.max(1.0) {
             break;
         }
         let g = goal_at(s_car + opts.look_ahead_m);
         let h = goal_at(s_car + opts.heading_point_fraction * opts.look_ahead_m);
         let goal = Pose::new(g.x, g.y, h.theta);
-        let st = ctrl.steer(*pose, goal, gear)?;
-        let phi = st.phi_rad.clamp(-vehicle.phi_max_rad, vehicle.phi_max_rad);
+        let st = ctrl.steer(seen, goal, gear)?;
+        let phi = plant.actuate(st.phi_rad, opts.drive.dt_secs, vehicle.phi_max_rad);
         let remaining = (end.position() - here).length().min((len - s_car).max(0.0));
         let v = gear.sign() * opts.drive.speed_at(cruise, remaining);
         steps.push(record(*pose, *t, phi, v, &st));
@@ -264,4 +345,157 @@ fn track_segment(
         max_deviation_m: max_dev,
         correction: false,
     })
+}
+
+/// Arc length before a segment's end from which crossing its end line ends the segment.
+const END_ZONE_M: f64 = 1.0;
+
+#[allow(clippy::too_many_arguments)]
+fn feed_forward_segment(
+    ctrl: &mut TwoStageController,
+    vehicle: &Vehicle,
+    pose: &mut Pose,
+    t: &mut f64,
+    seg: &Segment,
+    tol: Tolerance,
+    cruise: f64,
+    opts: &TrackOptions,
+    faults: &mut dyn Plant,
+) -> Result<SegmentRun, ControllerError> {
+    let len = seg.length_m();
+    let end = seg.end().unwrap_or(*pose);
+    let gear = seg.gear;
+    let look = opts.look_ahead_m.min(len.max(0.5));
+    let reference_at = |s: f64| -> Pose { seg.pose_along(s).unwrap_or(end) };
+    let mut j = 0usize;
+    let mut steps = Vec::new();
+    let mut max_dev: f64 = 0.0;
+    let max_steps = opts
+        .drive
+        .max_steps
+        .max(((len / (cruise * 0.1 * opts.drive.dt_secs)) as usize).saturating_mul(2));
+    for _ in 0..max_steps {
+        let seen = faults.measure(*pose);
+        let (s_car, _) = seg.project(seen.position(), &mut j, 80);
+        max_dev = max_dev.max(seg.distance_to(pose.position()));
+        let along = gear.sign() * seen.to_local(&end).x; // < 0 before the end line
+        let remaining = (-along).max(0.0);
+        let v_mag = opts.drive.speed_at(cruise, remaining);
+        let ds = v_mag * opts.drive.dt_secs;
+        // The end line decides only near the end of the segment: a run that turns by
+        // more than half a circle (hybrid A* and Reeds-Shepp runs can) starts beyond its
+        // own end line, and was cut before its first step (found on a TPCAP variant).
+        let near_end = s_car >= len - END_ZONE_M.max(2.0 * look);
+        if near_end && along + 0.5 * ds >= 0.0 {
+            break;
+        }
+        let p_ref = reference_at(s_car);
+        let g = reference_at(s_car + look);
+        let goal = Pose::new(g.x, g.y, p_ref.theta);
+        let actual = ctrl.steer(seen, goal, gear)?;
+        let ideal = ctrl.steer(p_ref, goal, gear)?;
+        // Feed-forward: the curvature that turns the car by the reference's heading change
+        // over this step's rear-axle travel (v cos(phi) dt in Eq. 1), so that a change of
+        // curvature inside the step (arcs flip from full lock to full lock) is averaged
+        // rather than applied a step late.
+        let mut phi_ff = 0.0f64;
+        for _ in 0..2 {
+            let ds = (v_mag * phi_ff.cos() * opts.drive.dt_secs).max(1e-6);
+            let ahead = reference_at(s_car + ds);
+            let k_eff = wrap_pi(ahead.theta - p_ref.theta) / (gear.sign() * ds);
+            phi_ff = vehicle.steer_for_curvature(k_eff);
+        }
+        let phi = faults.actuate(
+            phi_ff + actual.phi_rad - ideal.phi_rad,
+            opts.drive.dt_secs,
+            vehicle.phi_max_rad,
+        );
+        let v = gear.sign() * v_mag;
+        steps.push(StepRecord {
+            t: *t,
+            pose: *pose,
+            phi_rad: phi,
+            v_mps: v,
+            gear,
+            d_e_m: actual.inputs.d_e,
+            u1_rad: actual.inputs.u1,
+            u2_rad: actual.inputs.u2,
+            theta_e_rad: actual.theta_e_rad,
+        });
+        let next = vehicle.step_exact(*pose, v, phi, opts.drive.dt_secs);
+        *pose = Pose::new(next.x, next.y, wrap_pi(next.theta));
+        *t += opts.drive.dt_secs;
+    }
+    let d = (end.position() - pose.position()).length();
+    let h = heading_error(pose.theta, end.theta);
+    steps.push(StepRecord {
+        t: *t,
+        pose: *pose,
+        phi_rad: 0.0,
+        v_mps: 0.0,
+        gear,
+        d_e_m: d,
+        u1_rad: 0.0,
+        u2_rad: 0.0,
+        theta_e_rad: 0.0,
+    });
+    Ok(SegmentRun {
+        gear,
+        steps,
+        reached: tol.contains(d, h),
+        final_distance_m: d,
+        final_heading_error_rad: h,
+        max_deviation_m: max_dev,
+        correction: false,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::path::{Gear, Segment};
+
+    /// A run that turns by more than half a circle starts beyond its own end line; it
+    /// is still driven to its end (before the fix it ended at once, and the next run
+    /// was tracked from the wrong place: 445 m driven on a TPCAP variant).
+    #[test]
+    fn a_run_turning_more_than_half_a_circle_is_driven_to_its_end() {
+        let car = Vehicle::camry();
+        let start = Pose::new(0.0, 0.0, 0.3);
+        for gear in [Gear::Forward, Gear::Reverse] {
+            let turn = 200f64.to_radians();
+            let r = car.min_turn_radius();
+            let seg = Segment::arc(start, car.kappa_max(), r * turn, gear, 0.05);
+            let end = seg.end().unwrap();
+            // The start lies beyond the end line, in the direction of travel.
+            assert!(gear.sign() * start.to_local(&end).x > 0.0);
+            let mut ctrl = TwoStageController::paper_unoptimised();
+            let path = Path::new(vec![seg]);
+            let run = track_path(
+                &mut ctrl,
+                &car,
+                start,
+                &path,
+                &TrackOptions::feed_forward(),
+                &mut Ideal,
+            )
+            .unwrap();
+            let driven: f64 = run
+                .segments
+                .iter()
+                .flat_map(|s| s.steps.windows(2))
+                .map(|w| (w[1].pose.position() - w[0].pose.position()).length())
+                .sum();
+            assert!(
+                (driven - r * turn).abs() < 0.3,
+                "{gear:?}: drove {driven:.2} m of {:.2} m",
+                r * turn
+            );
+            assert!(
+                run.final_distance_m < 0.1,
+                "{gear:?}: {}",
+                run.final_distance_m
+            );
+        }
+    }
 }

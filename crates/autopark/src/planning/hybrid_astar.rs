@@ -586,7 +586,7 @@ fn build_grid(
 /// boundary of `world`.
 ///
 /// ```
-/// use autopark::geometry::{Margins, World};
+/// use autopark::collision::{Margins, World};
 /// use autopark::planning::hybrid_astar::{plan, HybridOptions};
 /// use autopark::model::vehicle::{Pose, Vehicle};
 /// let car = Vehicle::camry();

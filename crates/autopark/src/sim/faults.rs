@@ -1,6 +1,7 @@
 //! Sensor and actuator faults for robustness runs: what lies between the controller and
 //! the car. The controller sees the measured pose; the car moves by the applied steering.
 
+use crate::control::Plant;
 use crate::model::angle::wrap_pi;
 use crate::model::vehicle::Pose;
 use rand::rngs::ChaCha8Rng;
@@ -51,8 +52,7 @@ impl Faults {
             0.0
         }
     }
-    /// The pose as the sensor reports it.
-    pub fn measure(&mut self, p: Pose) -> Pose {
+    fn measure_pose(&mut self, p: Pose) -> Pose {
         let (a, b, c) = (
             self.gauss(self.noise.pose_m),
             self.gauss(self.noise.pose_m),
@@ -60,8 +60,7 @@ impl Faults {
         );
         Pose::new(p.x + a, p.y + b, wrap_pi(p.theta + c))
     }
-    /// The steering the wheels take for a command: noise, rate limit, then the lock.
-    pub fn actuate(&mut self, phi_cmd: f64, dt: f64, phi_max: f64) -> f64 {
+    fn steer(&mut self, phi_cmd: f64, dt: f64, phi_max: f64) -> f64 {
         let mut phi = phi_cmd + self.gauss(self.noise.steer_rad);
         if let Some(rate) = self.noise.steer_rate_limit_rad_s {
             let d = rate.abs() * dt;
@@ -70,5 +69,16 @@ impl Faults {
         phi = phi.clamp(-phi_max, phi_max);
         self.last_phi = phi;
         phi
+    }
+}
+
+impl Plant for Faults {
+    /// The true pose plus the position and heading noise.
+    fn measure(&mut self, pose: Pose) -> Pose {
+        self.measure_pose(pose)
+    }
+    /// The command plus the steering noise, then the rate limit, then the lock.
+    fn actuate(&mut self, phi_cmd_rad: f64, dt_secs: f64, phi_max_rad: f64) -> f64 {
+        self.steer(phi_cmd_rad, dt_secs, phi_max_rad)
     }
 }

@@ -9,7 +9,6 @@
 
 use crate::collision::swept::check_segment;
 use crate::collision::{check_path, Margins, World};
-use crate::control::feed_forward::track_path_ff_with;
 use crate::control::{TrackOptions, TwoStageController};
 use crate::geometry::OrientedRect;
 use crate::io::run_record::{
@@ -47,11 +46,10 @@ pub struct SimOptions {
 impl SimOptions {
     /// The scenario's controller settings.
     pub fn from_scenario(sc: &Scenario) -> Self {
-        let mut track = TrackOptions::default();
+        // Feed-forward and no end corrections: a drive that ends outside tolerance plans
+        // again from where it stopped.
+        let mut track = TrackOptions::feed_forward();
         track.drive.dt_secs = sc.controller.dt_s;
-        // Corrections drive out along the end line; inside a space there is little room,
-        // so keep them short (the result is collision-checked like every other step).
-        track.correction_length_m = 0.6;
         SimOptions {
             track,
             max_time_s: sc.controller.max_time_s,
@@ -170,7 +168,7 @@ pub fn simulate_with_caches(
             history: plan.history.clone(),
             plan_ms,
         });
-        let run = match track_path_ff_with(
+        let run = match crate::control::track_path(
             controller,
             &vehicle,
             pose,

@@ -16,7 +16,6 @@
 
 use crate::collision::swept::check_pose;
 use crate::collision::{Margins, Obstacle, ObstacleKind, World};
-use crate::control::feed_forward::track_path_ff;
 use crate::control::{ControllerError, Tolerance, TrackOptions, TrackRun, TwoStageController};
 use crate::geometry::polygon::PolygonError;
 use crate::geometry::Polygon;
@@ -678,9 +677,16 @@ pub fn solve(
     let t0 = std::time::Instant::now();
     let local = case.local(vehicle, opts.boundary_margin_m)?;
     let (plan, margins, failed_attempts) = plan_with_fallbacks(&local, vehicle, opts)?;
-    let mut track_opts = TrackOptions::default();
+    let mut track_opts = TrackOptions::feed_forward();
     track_opts.drive.dt_secs = opts.dt_s;
-    let track = track_path_ff(ctrl, vehicle, local.start, &plan.path, &track_opts)?;
+    let track = crate::control::track_path(
+        ctrl,
+        vehicle,
+        local.start,
+        &plan.path,
+        &track_opts,
+        &mut crate::control::Ideal,
+    )?;
     let mut contacts = 0;
     let mut steps = Vec::new();
     let mut driven = 0.0;
