@@ -23,7 +23,7 @@ pub fn render(sc: &Scenario, r: &RunRecord) -> Result<String> {
         "bounds": [lo.x, lo.y, hi.x, hi.y],
         "drivable": sc.drivable.vertices().iter().map(|v| [v.x, v.y]).collect::<Vec<_>>(),
         "obstacles": sc.obstacles.iter().map(|o| json!({
-            "name": o.name,
+            "name": o.id.to_string(),
             "kind": o.kind,
             "polygon": o.polygon.vertices().iter().map(|v| [v.x, v.y]).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),

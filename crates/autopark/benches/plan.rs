@@ -8,7 +8,7 @@
 //! check of the whole path, the merge of runs) and Eq. 11's objectives, against
 //! the whole plan (the rest is the GA itself: selection, crossover, mutation).
 
-use autopark::collision::check_path;
+use autopark::collision::ValidityChecker;
 use autopark::kernel::routes::KernelRoutes;
 use autopark::manoeuvre::cache::{space_caches, SpaceCache};
 use autopark::manoeuvre::join::{join, join_from_any};
@@ -105,7 +105,9 @@ fn breakdown(sc: &Scenario, caches: &[SpaceCache], routes: &[RouteSpec], total_m
             t_assemble += t.elapsed().as_secs_f64();
             samples_total += path.segments.iter().map(|s| s.points.len()).sum::<usize>();
             let t = Instant::now();
-            let clear = check_path(&sc.vehicle, &world, &sc.margins, &path).is_ok();
+            let clear = ValidityChecker::new(&sc.vehicle, &world, sc.margins)
+                .check_path(&path)
+                .is_ok();
             t_check += t.elapsed().as_secs_f64();
             if clear {
                 let t = Instant::now();

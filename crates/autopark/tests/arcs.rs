@@ -1,6 +1,6 @@
 //! The arcs family enters standard 6.5 m spaces between parked cars.
 
-use autopark::collision::{check_path, Margins};
+use autopark::collision::{Margins, ValidityChecker};
 use autopark::manoeuvre::arcs::ArcsPlanner;
 use autopark::model::scenario::Scenario;
 use autopark::model::vehicle::Pose;
@@ -20,8 +20,12 @@ fn arcs_enter_the_single_space_between_parked_cars() {
     let planner = ArcsPlanner::new(&sc.vehicle, &world, &sc.margins, space);
     let start = space.local_to_world(&sc.vehicle, Pose::new(9.0, 2.9, 0.0));
     let path = planner.plan(&world, start, space).unwrap();
-    check_path(&sc.vehicle, &world, &sc.margins, &path).unwrap();
-    check_path(&sc.vehicle, &world, &Margins::ZERO, &path).unwrap();
+    ValidityChecker::new(&sc.vehicle, &world, sc.margins)
+        .check_path(&path)
+        .unwrap();
+    ValidityChecker::new(&sc.vehicle, &world, Margins::ZERO)
+        .check_path(&path)
+        .unwrap();
     assert!(path.max_abs_kappa() <= sc.vehicle.kappa_max() + 1e-9);
     let end = path.end().unwrap();
     let goal = space.goal_pose(&sc.vehicle);

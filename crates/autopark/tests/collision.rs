@@ -1,6 +1,6 @@
 //! Whole-footprint collision: what the paper's corner test misses, and the swept check.
 
-use autopark::collision::{check_path, Margins, Obstacle, ObstacleKind, World};
+use autopark::collision::{Margins, Obstacle, ObstacleId, ObstacleKind, ValidityChecker, World};
 use autopark::geometry::{rect_intersects_polygon, OrientedRect, Polygon};
 use autopark::model::path::{Gear, Path, Segment};
 use autopark::model::vehicle::{Pose, Vehicle};
@@ -29,14 +29,16 @@ fn swept_test_finds_contact_between_sparse_samples() {
     let world = World {
         boundary: None,
         obstacles: vec![Obstacle {
-            name: "pole".into(),
+            id: ObstacleId::Named("pole".into()),
             kind: ObstacleKind::Other,
             polygon: pole,
         }],
     };
     let seg = Segment::line(Pose::new(-2.0, 0.0, 0.0), 10.0, Gear::Forward, 20.0);
     assert_eq!(seg.points.len(), 2);
-    let contact = check_path(&car, &world, &Margins::ZERO, &Path::new(vec![seg])).unwrap_err();
+    let contact = ValidityChecker::new(&car, &world, Margins::ZERO)
+        .check_path(&Path::new(vec![seg]))
+        .unwrap_err();
     // The front bumper (3.725 m ahead of the rear axle) meets the pole at x = 5.0.
     assert!(
         (contact.pose.x + 3.725 - 5.0).abs() < 1e-3,
@@ -53,7 +55,7 @@ fn swept_test_respects_margins_and_passes_clear_paths() {
     let world = World {
         boundary: None,
         obstacles: vec![Obstacle {
-            name: "wall".into(),
+            id: ObstacleId::Named("wall".into()),
             kind: ObstacleKind::Wall,
             polygon: wall,
         }],
@@ -65,9 +67,13 @@ fn swept_test_respects_margins_and_passes_clear_paths() {
         Gear::Forward,
         0.5,
     )]);
-    let slack = check_path(&car, &world, &Margins::uniform(0.1), &path).unwrap();
+    let slack = ValidityChecker::new(&car, &world, Margins::uniform(0.1))
+        .check_path(&path)
+        .unwrap();
     assert!((slack - 0.1).abs() < 1e-9);
-    assert!(check_path(&car, &world, &Margins::uniform(0.3), &path).is_err());
+    assert!(ValidityChecker::new(&car, &world, Margins::uniform(0.3))
+        .check_path(&path)
+        .is_err());
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! The kernel's free-space connections (`connect_k`, hybrid A*): a car where no paper
 //! move starts still gets routes from the Petri net, and the whole loop parks it.
 
-use autopark::collision::check_path;
+use autopark::collision::ValidityChecker;
 use autopark::control::TwoStageController;
 use autopark::io::run_record::Outcome;
 use autopark::kernel::routes::KernelRoutes;
@@ -77,7 +77,9 @@ fn off_the_aisle_the_net_gets_connections_from_off() {
         let goal = sc.space(&r.space).unwrap().goal_pose(&sc.vehicle);
         assert!((full.end().unwrap().position() - goal.position()).length() < 1e-6);
         assert!(full.max_abs_kappa() <= sc.vehicle.kappa_max() + 1e-9);
-        assert!(check_path(&sc.vehicle, &world, &sc.margins, &full).is_ok());
+        assert!(ValidityChecker::new(&sc.vehicle, &world, sc.margins)
+            .check_path(&full)
+            .is_ok());
     }
     // The connect transitions are in the side table with their kind.
     let connects = k
@@ -271,6 +273,8 @@ fn only_a_start_inside_the_margins_gets_smaller_ones() {
         let m = m.expect("smaller margins");
         assert!((m.kerb_m - 0.1).abs() < 1e-6, "{m:?}");
         assert!(m.parked_car_m <= sc.margins.parked_car_m);
-        assert!(check_path(&sc.vehicle, &world, &m, &c.path).is_ok());
+        assert!(ValidityChecker::new(&sc.vehicle, &world, m)
+            .check_path(&c.path)
+            .is_ok());
     }
 }

@@ -6,7 +6,7 @@
 //! depend on the events or the faults: occupancy is the same in every test).
 
 use autopark::collision::Margins;
-use autopark::collision::{Obstacle, ObstacleKind, World};
+use autopark::collision::{Obstacle, ObstacleId, ObstacleKind, World};
 use autopark::control::TwoStageController;
 use autopark::geometry::{OrientedRect, Polygon};
 use autopark::io::run_record::{Outcome, RunRecord};
@@ -178,7 +178,7 @@ fn target_taken_during_the_final_reverse_stops_without_contact() {
     let outline = World {
         boundary: None,
         obstacles: vec![Obstacle {
-            name: target.clone(),
+            id: ObstacleId::Named(target.clone()),
             kind: ObstacleKind::ParkedCar,
             polygon: space.polygon().expect("space outline"),
         }],
@@ -259,7 +259,7 @@ fn obstacle_on_the_path_ahead_stops_without_contact() {
     sc.events.push(Event {
         at_s: now.t,
         kind: EventKind::Obstacle(Obstacle {
-            name: "cone".into(),
+            id: ObstacleId::Named("cone".into()),
             kind: ObstacleKind::Other,
             polygon: box_,
         }),

@@ -1,7 +1,7 @@
 //! Hybrid A*: results with hand-checkable values, the typed failures and budgets,
 //! determinism.
 
-use autopark::collision::{check_path, Margins, Obstacle, ObstacleKind, World};
+use autopark::collision::{Margins, Obstacle, ObstacleId, ObstacleKind, ValidityChecker, World};
 use autopark::geometry::Polygon;
 use autopark::model::vehicle::Pose;
 use autopark::planning::hybrid_astar::{plan, HybridOptions, PlanError};
@@ -10,7 +10,7 @@ use glam::DVec2;
 
 fn wall(x0: f64, y0: f64, x1: f64, y1: f64) -> Obstacle {
     Obstacle {
-        name: "wall".into(),
+        id: ObstacleId::Named("wall".into()),
         kind: ObstacleKind::Wall,
         polygon: Polygon::rect(DVec2::new(x0, y0), DVec2::new(x1, y1)).expect("box"),
     }
@@ -64,7 +64,9 @@ fn a_wall_across_the_way_forces_a_longer_clear_path() {
     )
     .expect("plan");
     // Independent check of the whole path with the swept-footprint test.
-    assert!(check_path(&car, &world, &margins(), &p.path).is_ok());
+    assert!(ValidityChecker::new(&car, &world, margins())
+        .check_path(&p.path)
+        .is_ok());
     // The footprint holds the disc of radius 0.929 m (the rear overhang) about the rear
     // axle, so when the axle passes x = 5.5 it is at least 0.929 + 0.1 m above the
     // wall's top (y = 1.5), or farther below its bottom: the path is longer than the two
@@ -164,7 +166,9 @@ fn budgets_are_reported_with_their_counts() {
         &HybridOptions::default(),
     )
     .expect("plan");
-    assert!(check_path(&car, &world, &margins(), &p.path).is_ok());
+    assert!(ValidityChecker::new(&car, &world, margins())
+        .check_path(&p.path)
+        .is_ok());
 }
 
 #[test]

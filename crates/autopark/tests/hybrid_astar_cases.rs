@@ -3,7 +3,7 @@
 //! a cluttered lot. Each goes through the TPCAP pipeline ([`autopark::sim::tpcap::solve`]),
 //! so planning, tracking and the contact check are all exercised.
 
-use autopark::collision::{check_path, Margins};
+use autopark::collision::{Margins, ValidityChecker};
 use autopark::control::TwoStageController;
 use autopark::model::vehicle::{Pose, Vehicle};
 use autopark::sim::tpcap::{solve, tpcap_vehicle, SolveOptions, Solved, TpcapCase};
@@ -51,7 +51,9 @@ fn assert_parks(c: &TpcapCase, opts: &SolveOptions) -> Solved {
     };
     let path = &s.plan.path;
     assert!(
-        check_path(&car, &s.local.world, &s.margins, path).is_ok(),
+        ValidityChecker::new(&car, &s.local.world, s.margins)
+            .check_path(path)
+            .is_ok(),
         "{}: plan breaks the margins",
         c.name
     );

@@ -1,6 +1,6 @@
 //! The lot net and the decision kernel on the shipped paper lot.
 
-use autopark::collision::swept::check_segment;
+use autopark::collision::ValidityChecker;
 use autopark::kernel::{
     Kernel, KernelError, LotNet, ManoeuvreKind, MoveKind, Node, RouteLimits, Shape,
 };
@@ -264,7 +264,8 @@ fn every_move_and_approach_rechecks_collision_free() {
         assert_eq!(seg.gear, step.gear);
         assert!(seg.max_abs_kappa() <= kappa_max + 1e-9, "{}", t.id);
         // Re-checked at a finer sampling than it was built with.
-        check_segment(&sc.vehicle, &world, &sc.margins, &seg, 0)
+        ValidityChecker::new(&sc.vehicle, &world, sc.margins)
+            .check_segment(&seg, 0)
             .unwrap_or_else(|c| panic!("{} touches at {:?}", t.id, c.pose));
         let (MoveKind::Move(kind) | MoveKind::Approach(kind)) = step.kind else {
             unreachable!()

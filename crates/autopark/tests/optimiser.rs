@@ -1,6 +1,6 @@
 //! The GA path optimiser on the shipped lot.
 
-use autopark::collision::{check_path, Margins};
+use autopark::collision::{Margins, ValidityChecker};
 use autopark::manoeuvre::cache::space_caches;
 use autopark::model::scenario::Scenario;
 use autopark::planning::optimiser::{Optimiser, OptimiserConfig};
@@ -47,8 +47,12 @@ fn plans_a_collision_free_path_to_a_free_space() {
         plan.fitness
     );
     assert!(sc.space(&plan.space).is_some_and(|s| !s.occupied));
-    check_path(&sc.vehicle, &world, &sc.margins, &plan.path).unwrap();
-    check_path(&sc.vehicle, &world, &Margins::ZERO, &plan.path).unwrap();
+    ValidityChecker::new(&sc.vehicle, &world, sc.margins)
+        .check_path(&plan.path)
+        .unwrap();
+    ValidityChecker::new(&sc.vehicle, &world, Margins::ZERO)
+        .check_path(&plan.path)
+        .unwrap();
     assert!(plan.path.max_abs_kappa() <= sc.vehicle.kappa_max() + 1e-9);
     assert_eq!(plan.history.len(), 50);
 }

@@ -1,6 +1,6 @@
 //! Issue-5 behaviour of the path optimiser on the shipped lot (SPEC §6, paper Figs. 25-28).
 
-use autopark::collision::{check_path, Margins};
+use autopark::collision::{Margins, ValidityChecker};
 use autopark::kernel::routes::KernelRoutes;
 use autopark::manoeuvre::cache::{space_caches, SpaceCache};
 use autopark::model::scenario::Scenario;
@@ -37,8 +37,12 @@ fn plan_with(
     cfg.weights = weights;
     let plan = opt.plan(start, routes, &cfg).unwrap();
     // Every plan re-checks clear of every margin, without contact, within kappa_max.
-    check_path(&sc.vehicle, &world, &sc.margins, &plan.path).unwrap();
-    check_path(&sc.vehicle, &world, &Margins::ZERO, &plan.path).unwrap();
+    ValidityChecker::new(&sc.vehicle, &world, sc.margins)
+        .check_path(&plan.path)
+        .unwrap();
+    ValidityChecker::new(&sc.vehicle, &world, Margins::ZERO)
+        .check_path(&plan.path)
+        .unwrap();
     assert!(plan.path.max_abs_kappa() <= sc.vehicle.kappa_max() + 1e-9);
     plan
 }

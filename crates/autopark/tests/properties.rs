@@ -10,7 +10,7 @@
 //!
 //! The SAT footprint test against parry2d-f64 lives in tests/geometry_oracle.rs.
 
-use autopark::collision::{check_path, Margins};
+use autopark::collision::{Margins, ValidityChecker};
 use autopark::kernel::routes::KernelRoutes;
 use autopark::kernel::Kernel;
 use autopark::manoeuvre::cache::{space_caches, SpaceCache};
@@ -88,8 +88,8 @@ proptest! {
         // An infeasible start may yield no plan; a plan that comes back must be sound.
         if let Ok(plan) = plan_from(start, seed) {
             let world = sc.world();
-            prop_assert!(check_path(&sc.vehicle, &world, &sc.margins, &plan.path).is_ok());
-            prop_assert!(check_path(&sc.vehicle, &world, &Margins::ZERO, &plan.path).is_ok());
+            prop_assert!(ValidityChecker::new(&sc.vehicle, &world, sc.margins).check_path(&plan.path).is_ok());
+            prop_assert!(ValidityChecker::new(&sc.vehicle, &world, Margins::ZERO).check_path(&plan.path).is_ok());
             let k = sc.vehicle.kappa_max();
             prop_assert!(plan.path.max_abs_kappa() <= k * (1.0 + 1e-9),
                 "stored kappa {} > {}", plan.path.max_abs_kappa(), k);

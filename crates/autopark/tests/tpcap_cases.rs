@@ -3,8 +3,7 @@
 //! two-stage controller. The files' text is embedded so the test runs anywhere; a test
 //! checks it against the shared copy when that exists.
 
-use autopark::collision::swept::check_pose;
-use autopark::collision::{check_path, Margins};
+use autopark::collision::{Margins, ValidityChecker};
 use autopark::control::TwoStageController;
 use autopark::sim::tpcap::{parse, solve, tpcap_vehicle, SolveOptions};
 
@@ -57,14 +56,20 @@ fn shipped_cases_park_without_contact() {
             Err(e) => panic!("Case{n}: {e}: {:?}", std::error::Error::source(&e)),
         };
         let path = &s.plan.path;
-        assert!(check_path(&car, &s.local.world, &opts.margins, path).is_ok());
+        assert!(ValidityChecker::new(&car, &s.local.world, opts.margins)
+            .check_path(path)
+            .is_ok());
         assert!(path.max_abs_kappa() <= kappa_max + 1e-12, "Case{n}");
         let end = path.end().expect("plan");
         assert!((end.position() - s.local.goal.position()).length() < 1e-6);
         let contacts = s
             .track
             .steps()
-            .filter(|st| check_pose(&car, &s.local.world, &Margins::ZERO, st.pose).is_err())
+            .filter(|st| {
+                ValidityChecker::new(&car, &s.local.world, Margins::ZERO)
+                    .check_pose(st.pose)
+                    .is_err()
+            })
             .count();
         assert_eq!(contacts, 0, "Case{n}");
         assert_eq!(s.contacts, 0);

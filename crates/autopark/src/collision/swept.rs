@@ -10,7 +10,7 @@
 use super::World;
 use crate::collision::world::Margins;
 use crate::geometry::OrientedRect;
-use crate::model::path::{Path, Segment};
+use crate::model::path::Segment;
 use crate::model::vehicle::{Pose, Vehicle};
 use serde::{Deserialize, Serialize};
 
@@ -32,23 +32,9 @@ pub struct Contact {
     pub slack_m: f64,
 }
 
-/// Checks the whole path; returns the smallest clearance over the margins met, or the first
-/// contact.
-pub fn check_path(
-    vehicle: &Vehicle,
-    world: &World,
-    margins: &Margins,
-    path: &Path,
-) -> Result<f64, Contact> {
-    let mut min_slack = f64::INFINITY;
-    for (k, seg) in path.segments.iter().enumerate() {
-        min_slack = min_slack.min(check_segment(vehicle, world, margins, seg, k)?);
-    }
-    Ok(min_slack)
-}
-
-/// Checks one segment (see [`check_path`]); `index` is reported in a contact.
-pub fn check_segment(
+/// Sweeps one segment by conservative advancement; `index` is reported in a contact.
+/// Called through [`super::ValidityChecker`], which owns the margins.
+pub(crate) fn sweep_segment(
     vehicle: &Vehicle,
     world: &World,
     margins: &Margins,
@@ -113,24 +99,4 @@ pub fn check_segment(
             break;
         }
     }
-}
-
-/// Checks a single pose against the margins.
-pub fn check_pose(
-    vehicle: &Vehicle,
-    world: &World,
-    margins: &Margins,
-    pose: Pose,
-) -> Result<f64, Contact> {
-    let sl = world.slack(&OrientedRect::footprint(vehicle, pose), margins);
-    if sl.slack_m < CONTACT_TOLERANCE_M {
-        return Err(Contact {
-            segment: 0,
-            s_m: 0.0,
-            pose,
-            obstacle: sl.obstacle,
-            slack_m: sl.slack_m,
-        });
-    }
-    Ok(sl.slack_m)
 }

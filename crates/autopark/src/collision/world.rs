@@ -100,11 +100,31 @@ impl Margins {
     }
 }
 
+/// Which obstacle: the car parked in a space is known by the space, so that a space's
+/// own car can be told from the others without reading a display string.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ObstacleId {
+    /// The car parked in the space with this id (every occupied space becomes one).
+    ParkedCar(String),
+    /// An obstacle by its name ("kerb", "pillar", a TPCAP outline).
+    Named(String),
+}
+
+impl std::fmt::Display for ObstacleId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ObstacleId::ParkedCar(space) => write!(f, "parked car in {space}"),
+            ObstacleId::Named(name) => f.write_str(name),
+        }
+    }
+}
+
 /// One obstacle.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Obstacle {
-    /// A name for reports ("kerb", "parked car in S2", ...).
-    pub name: String,
+    /// Which obstacle; its `Display` is the name reports use.
+    pub id: ObstacleId,
     /// What it is.
     pub kind: ObstacleKind,
     /// Its outline.

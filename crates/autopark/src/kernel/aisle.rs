@@ -12,7 +12,6 @@
 
 use crate::collision::swept::CONTACT_TOLERANCE_M;
 use crate::collision::World;
-use crate::geometry::OrientedRect;
 use crate::manoeuvre::quintic::Quintic;
 use crate::model::angle::wrap_pi;
 use crate::model::scenario::Scenario;
@@ -181,7 +180,7 @@ impl AisleGrid {
             for col in 1..=cols {
                 let centre = grid.centre(row, col);
                 let pose = grid.pose_at_centre(centre);
-                let slack = world.slack(&OrientedRect::footprint(vehicle, pose), &scenario.margins);
+                let slack = scenario.checker(world).slack(pose);
                 if slack.slack_m >= CONTACT_TOLERANCE_M {
                     grid.cells.push(Cell {
                         row,

@@ -8,7 +8,6 @@
 
 use super::aisle::{AisleError, AisleGrid, ROWS};
 use super::local_net::ManoeuvreKind;
-use crate::collision::swept::check_segment;
 use crate::collision::World;
 use crate::manoeuvre::quintic::Quintic;
 use crate::manoeuvre::regions::{world_for_space, Grid, Manoeuvre, Region};
@@ -253,7 +252,7 @@ fn shape_between(kind: ManoeuvreKind, start: Pose, end: Pose, kappa_max: f64) ->
 /// Whether the piece of path keeps the margins everywhere (exact swept footprint).
 fn sweep_clear(scenario: &Scenario, world: &World, mv: &LotMove) -> bool {
     match mv.segment(SPACING_M) {
-        Some(seg) => check_segment(&scenario.vehicle, world, &scenario.margins, &seg, 0).is_ok(),
+        Some(seg) => scenario.checker(world).check_segment(&seg, 0).is_ok(),
         None => true,
     }
 }

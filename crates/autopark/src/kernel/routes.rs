@@ -6,8 +6,7 @@
 //! its centre: the GA chooses) and chooses its own point inside RFP_k; the space's
 //! manoeuvre then takes over.
 
-use crate::collision::{Margins, World};
-use crate::geometry::OrientedRect;
+use crate::collision::{Margins, ValidityChecker, World};
 use crate::kernel::{ConnectEnd, Connection, Kernel, KernelError, LotRoute};
 use crate::manoeuvre::cache::SpaceCache;
 use crate::manoeuvre::join::MAX_START_HEADING_RAD;
@@ -154,20 +153,15 @@ impl KernelRoutes {
         };
         // Entries with room around them are reached more easily: up to 0.5 m of
         // clearance counts against the length (2 m per metre of clearance).
-        let clearance = |p: Pose| {
-            world
-                .slack(&OrientedRect::footprint(v, p), &scenario.margins)
-                .slack_m
-                .clamp(0.0, 0.5)
-        };
+        let checker = scenario.checker(world);
+        let clearance = |p: Pose| checker.slack(p).slack_m.clamp(0.0, 0.5);
         // A car stopped closer than the margins to something (a re-plan part-way into a
         // space) is planned with margins capped at half its clearance; any other keeps
         // the scenario's margins.
-        let footprint = OrientedRect::footprint(v, pose);
-        let margins = if world.slack(&footprint, &scenario.margins).slack_m > START_SLACK_M {
+        let margins = if checker.slack(pose).slack_m > START_SLACK_M {
             scenario.margins
         } else {
-            let clear = world.slack(&footprint, &Margins::ZERO).slack_m;
+            let clear = ValidityChecker::contact(v, world).slack(pose).slack_m;
             scenario.margins.capped(0.5 * clear.max(0.0))
         };
         let reduced = (margins != scenario.margins).then_some(margins);
@@ -196,9 +190,7 @@ impl KernelRoutes {
             // entry counts when its manoeuvre is clear in the world as it stands.
             let usable = entries
                 .into_iter()
-                .filter(|(_, (_, m))| {
-                    crate::collision::check_path(v, world, &scenario.margins, m).is_ok()
-                })
+                .filter(|(_, (_, m))| checker.check_path(m).is_ok())
                 .take(CONNECT_ENTRIES_PER_SPACE);
             for (_, (entry, manoeuvre)) in usable {
                 if let Ok(p) = hybrid_astar::plan(world, v, &margins, pose, *entry, &entry_opts) {

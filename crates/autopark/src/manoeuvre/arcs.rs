@@ -11,7 +11,7 @@
 //! in the aisle, so they are computed once per space ([`ArcsPlanner::new`]); only the
 //! pull-out to a given start is computed per query.
 
-use crate::collision::swept::check_segment;
+use crate::collision::ValidityChecker;
 use crate::collision::{Margins, World};
 use crate::model::path::{Gear, Path, Segment};
 use crate::model::space::Space;
@@ -117,15 +117,14 @@ impl ArcsPlanner {
     /// space's), or why there is none. The path ends exactly on the goal pose.
     pub fn plan(&self, world: &World, start: Pose, space: &Space) -> Result<Path, ArcsFailure> {
         let local_start = space.world_to_local(&self.vehicle, start);
+        let checker = ValidityChecker::new(&self.vehicle, world, self.margins);
         let mut any_geometric = false;
         for &(exit, cut) in &self.exits {
             let Some(out) = self.pull_out(exit, local_start, space) else {
                 continue;
             };
             any_geometric = true;
-            let clear = out
-                .iter()
-                .all(|seg| check_segment(&self.vehicle, world, &self.margins, seg, 0).is_ok());
+            let clear = out.iter().all(|seg| checker.check_segment(seg, 0).is_ok());
             if !clear {
                 continue;
             }
@@ -211,7 +210,7 @@ fn free_run(
     s_max: f64,
 ) -> Option<Segment> {
     let probe = Segment::arc(start, kappa, s_max, gear, SPACING_M);
-    let s = match check_segment(vehicle, world, margins, &probe, 0) {
+    let s = match ValidityChecker::new(vehicle, world, *margins).check_segment(&probe, 0) {
         Ok(_) => s_max,
         Err(c) => c.s_m - BACK_OFF_M,
     };

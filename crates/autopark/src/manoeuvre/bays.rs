@@ -17,7 +17,7 @@
 //! alpha + pi; leaving backwards by `d`, then reversing at full lock through alpha, ends
 //! at the same (x_e, y_e). One forward run, no gear change.
 
-use crate::collision::swept::check_segment;
+use crate::collision::ValidityChecker;
 use crate::collision::{Margins, World};
 use crate::manoeuvre::arcs::ArcsFailure;
 use crate::model::path::{Gear, Path, Segment};
@@ -64,8 +64,11 @@ pub fn plan(
     let along = Segment::line(p2, t.max(0.0), gear, SPACING_M);
     let leaving = Path::new(vec![out, arc, along]);
     let path = crate::manoeuvre::arcs::merge_runs(leaving.reversed());
+    let checker = ValidityChecker::new(vehicle, world, *margins);
     for (k, seg) in path.segments.iter().enumerate() {
-        check_segment(vehicle, world, margins, seg, k).map_err(|_| ArcsFailure::Collision)?;
+        checker
+            .check_segment(seg, k)
+            .map_err(|_| ArcsFailure::Collision)?;
     }
     Ok(path)
 }

@@ -6,8 +6,7 @@
 //! closer than W/2 to an obstacle; region 2, the swept footprint breaks a margin; region 1,
 //! the manoeuvre parks the car. Region 1 is the space's ready-for-parking region.
 
-use crate::collision::swept::check_segment;
-use crate::collision::{Margins, ObstacleKind, World};
+use crate::collision::{Margins, ObstacleId, ValidityChecker, World};
 use crate::geometry::OrientedRect;
 use crate::manoeuvre::arcs::{ArcsFailure, ArcsPlanner};
 use crate::manoeuvre::quintic::Quintic;
@@ -123,9 +122,8 @@ impl RegionMap {
 /// parked car.
 pub fn world_for_space(scenario: &Scenario, space: &Space) -> World {
     let mut w = scenario.world();
-    let name = format!("parked car in {}", space.id);
-    w.obstacles
-        .retain(|o| !(o.kind == ObstacleKind::ParkedCar && o.name == name));
+    let own = ObstacleId::ParkedCar(space.id.clone());
+    w.obstacles.retain(|o| o.id != own);
     w
 }
 
@@ -221,7 +219,8 @@ impl<'a> Manoeuvre<'a> {
                     }
                     .segment_mirrored(&goal, QUINTIC_SPACING_M);
                 }
-                check_segment(&self.vehicle, self.world, &self.margins, &seg, 0)
+                ValidityChecker::new(&self.vehicle, self.world, self.margins)
+                    .check_segment(&seg, 0)
                     .map_err(|_| Region::Collision)?;
                 Ok(Path::new(vec![seg]))
             }

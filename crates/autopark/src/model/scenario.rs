@@ -4,7 +4,7 @@
 //! degrees and km/h appear only in file fields whose names say so, and everything is
 //! validated once, with errors that name the file, the field, the value and the rule.
 
-use crate::collision::{Margins, Obstacle, ObstacleKind, World};
+use crate::collision::{Margins, Obstacle, ObstacleId, ObstacleKind, ValidityChecker, World};
 use crate::geometry::{OrientedRect, Polygon};
 use crate::model::space::{Entry, Side, Space, SpaceKind};
 use crate::model::vehicle::{Pose, Vehicle};
@@ -508,7 +508,7 @@ impl Scenario {
                 o.name.clone()
             };
             obstacles.push(Obstacle {
-                name,
+                id: ObstacleId::Named(name),
                 kind: o.kind,
                 polygon: p,
             });
@@ -668,7 +668,7 @@ impl Scenario {
                         o.name.clone()
                     };
                     EventKind::Obstacle(Obstacle {
-                        name,
+                        id: ObstacleId::Named(name),
                         kind: o.kind,
                         polygon: p,
                     })
@@ -707,7 +707,7 @@ impl Scenario {
                 Some(i) => world
                     .obstacles
                     .get(i)
-                    .map_or("an obstacle".to_string(), |o| o.name.clone()),
+                    .map_or("an obstacle".to_string(), |o| o.id.to_string()),
                 None => "the drivable area's boundary".to_string(),
             };
             return Err(bad(
@@ -719,6 +719,12 @@ impl Scenario {
         Ok(scenario)
     }
 
+    /// The validity checker of this scenario's car in `world`, with the scenario's
+    /// margins.
+    pub fn checker<'w>(&self, world: &'w World) -> ValidityChecker<'w> {
+        ValidityChecker::new(&self.vehicle, world, self.margins)
+    }
+
     /// The world: drivable boundary, static obstacles, and a parked car in every occupied
     /// space (the whole space rectangle: we do not know where in it the car stands).
     pub fn world(&self) -> World {
@@ -726,7 +732,7 @@ impl Scenario {
         for s in self.spaces.iter().filter(|s| s.occupied) {
             if let Some(p) = s.polygon() {
                 obstacles.push(Obstacle {
-                    name: format!("parked car in {}", s.id),
+                    id: ObstacleId::ParkedCar(s.id.clone()),
                     kind: ObstacleKind::ParkedCar,
                     polygon: p,
                 });

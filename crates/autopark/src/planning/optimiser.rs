@@ -11,7 +11,7 @@
 //! Eq. 11: `fitness = 1 / (W1 D/D_max + W2 N_g/N_g,max + W3 sum|phi|/(sum|phi|)_max)`,
 //! maxima over the current population, by [`genetic::NormalisedCost`].
 
-use crate::collision::{check_path, Margins, World};
+use crate::collision::{Margins, ObstacleId, ValidityChecker, World};
 use crate::manoeuvre::cache::SpaceCache;
 use crate::manoeuvre::join::{join, join_from_any};
 use crate::model::path::{Path, Segment};
@@ -195,11 +195,11 @@ impl<'a> Optimiser<'a> {
         let recheck = caches
             .iter()
             .map(|c| {
-                let own = format!("parked car in {}", c.space);
+                let own = ObstacleId::ParkedCar(c.space.clone());
                 world
                     .obstacles
                     .iter()
-                    .filter(|o| o.name != own)
+                    .filter(|o| o.id != own)
                     .any(|o| !c.checked_against.contains(&o.polygon))
                     || world.boundary.is_none()
             })
@@ -411,15 +411,13 @@ impl<'a> Optimiser<'a> {
                 ),
             });
         }
-        match check_path(&self.vehicle, self.world, margins, path) {
+        let checker = ValidityChecker::new(&self.vehicle, self.world, *margins);
+        match checker.check_path(path) {
             Ok(_) => Ok(()),
             Err(c) => Err(Infeasible::Collision {
                 segment: c.segment,
                 at: [c.pose.x, c.pose.y],
-                obstacle: c
-                    .obstacle
-                    .and_then(|i| self.world.obstacles.get(i))
-                    .map_or("the drivable boundary".to_string(), |o| o.name.clone()),
+                obstacle: checker.what(c.obstacle),
             }),
         }
     }

@@ -12,7 +12,7 @@
 //! run meets stays safe: the optimiser re-checks every decoded path against the world as
 //! it stands, so a shared cache can only cost plans, never contact.
 
-use crate::collision::{Margins, Obstacle, ObstacleKind, World};
+use crate::collision::{Margins, Obstacle, ObstacleId, ObstacleKind, World};
 use crate::control::TwoStageController;
 use crate::geometry::OrientedRect;
 use crate::io::run_record::{Outcome, RunRecord};
@@ -280,7 +280,7 @@ pub fn event_for(sc: &Scenario, first: &RunRecord, u: f64) -> Option<(f64, Strin
     let outline = World {
         boundary: None,
         obstacles: vec![Obstacle {
-            name: space.id.clone(),
+            id: ObstacleId::Named(space.id.clone()),
             kind: ObstacleKind::ParkedCar,
             polygon: space.polygon()?,
         }],
@@ -315,7 +315,7 @@ pub fn random_start(
     for s in &base.spaces {
         if let Some(p) = s.polygon() {
             world.obstacles.push(Obstacle {
-                name: format!("space {}", s.id),
+                id: ObstacleId::Named(format!("space {}", s.id)),
                 kind: ObstacleKind::ParkedCar,
                 polygon: p,
             });

@@ -7,8 +7,7 @@
 //! stops (the kinematic model has no inertia) and the kernel and the optimiser plan again
 //! from its pose. Every recorded step is checked for contact on the true footprint.
 
-use crate::collision::swept::check_segment;
-use crate::collision::{check_path, Margins, World};
+use crate::collision::{Margins, ValidityChecker, World};
 use crate::control::{TrackOptions, TwoStageController};
 use crate::geometry::OrientedRect;
 use crate::io::run_record::{
@@ -229,11 +228,14 @@ pub fn simulate_with_caches(
                         events.push(EventRecord {
                             t: abs_t,
                             kind: "obstacle".into(),
-                            detail: format!("{} appears", o.name),
+                            detail: format!("{} appears", o.id),
                         });
                         let w = world_of(&sc, &extra_obstacles);
-                        if check_path(&vehicle, &w, &Margins::ZERO, &plan.path).is_err() {
-                            interrupt = Some(format!("{} blocks the path", o.name));
+                        if ValidityChecker::contact(&vehicle, &w)
+                            .check_path(&plan.path)
+                            .is_err()
+                        {
+                            interrupt = Some(format!("{} blocks the path", o.id));
                         }
                     }
                 }
@@ -258,17 +260,15 @@ pub fn simulate_with_caches(
             if interrupt.is_none() {
                 if let Some(&(_, next)) = tagged.get(i + 1) {
                     let piece = Segment::from_samples(st.gear, [(st.pose, 0.0), (next.pose, 0.0)]);
-                    if let Err(c) = check_segment(&vehicle, &w, &Margins::uniform(1e-3), &piece, 0)
-                    {
-                        let what = c
-                            .obstacle
-                            .and_then(|k| w.obstacles.get(k))
-                            .map_or("the drivable boundary".to_string(), |o| o.name.clone());
+                    let guard = ValidityChecker::new(&vehicle, &w, Margins::uniform(1e-3));
+                    if let Err(c) = guard.check_segment(&piece, 0) {
+                        let what = guard.what(c.obstacle);
                         interrupt = Some(format!("safety stop: the next step would touch {what}"));
                     }
                 }
             }
-            if w.slack(&OrientedRect::footprint(&vehicle, st.pose), &Margins::ZERO)
+            if ValidityChecker::contact(&vehicle, &w)
+                .slack(st.pose)
                 .distance_m
                 <= 0.0
             {

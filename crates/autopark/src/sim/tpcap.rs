@@ -14,8 +14,7 @@
 //! [`solve`] plans a case with hybrid A* ([`crate::planning::hybrid_astar`]), drives the plan with
 //! the two-stage controller and records the run as `run.json` does.
 
-use crate::collision::swept::check_pose;
-use crate::collision::{Margins, Obstacle, ObstacleKind, World};
+use crate::collision::{Margins, Obstacle, ObstacleId, ObstacleKind, ValidityChecker, World};
 use crate::control::{ControllerError, Tolerance, TrackOptions, TrackRun, TwoStageController};
 use crate::geometry::polygon::PolygonError;
 use crate::geometry::Polygon;
@@ -427,7 +426,7 @@ impl TpcapCase {
                 }
             };
             obstacles.push(Obstacle {
-                name: format!("obstacle {}", index + 1),
+                id: ObstacleId::Named(format!("obstacle {}", index + 1)),
                 kind: ObstacleKind::Other,
                 polygon,
             });
@@ -605,15 +604,8 @@ pub enum SolveError {
 /// so that a case whose start or goal is closer to an obstacle than the margin is still
 /// planned (every other pose then keeps that smaller margin).
 fn capped(m: Margins, local: &LocalProblem, vehicle: &Vehicle) -> Margins {
-    let clear = |p: Pose| {
-        local
-            .world
-            .slack(
-                &crate::geometry::OrientedRect::footprint(vehicle, p),
-                &Margins::ZERO,
-            )
-            .slack_m
-    };
+    let contact = ValidityChecker::contact(vehicle, &local.world);
+    let clear = |p: Pose| contact.slack(p).slack_m;
     m.capped(0.5 * clear(local.start).min(clear(local.goal)).max(0.0))
 }
 
@@ -696,8 +688,9 @@ pub fn solve(
         .iter()
         .enumerate()
         .flat_map(|(k, seg)| seg.steps.iter().map(move |st| (k, st)));
+    let contact = ValidityChecker::contact(vehicle, &local.world);
     for (segment, st) in tagged {
-        if check_pose(vehicle, &local.world, &Margins::ZERO, st.pose).is_err() {
+        if !contact.is_valid(st.pose) {
             contacts += 1;
         }
         if let Some(q) = prev {

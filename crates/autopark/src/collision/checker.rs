@@ -1,0 +1,105 @@
+//! The one validity checker: whether the car's footprint keeps its margins, at a pose
+//! (OMPL's `StateValidityChecker`) and along a path (its `MotionValidator`).
+//!
+//! Margins are decided once, where a checker is made (the scenario's, a capped set for a
+//! start already closer than them, or none for the contact test), and every query of
+//! that planner or check then uses the same ones: callers no longer pick margins per call.
+
+use super::swept::{sweep_segment, Contact, CONTACT_TOLERANCE_M};
+use super::world::{Margins, Slack, World};
+use crate::geometry::OrientedRect;
+use crate::model::path::{Path, Segment};
+use crate::model::vehicle::{Pose, Vehicle};
+
+/// A vehicle's footprint in a world, with margins by obstacle kind.
+#[derive(Debug, Clone, Copy)]
+pub struct ValidityChecker<'a> {
+    vehicle: Vehicle,
+    world: &'a World,
+    margins: Margins,
+}
+
+impl<'a> ValidityChecker<'a> {
+    /// A checker keeping `margins`.
+    pub fn new(vehicle: &Vehicle, world: &'a World, margins: Margins) -> Self {
+        ValidityChecker {
+            vehicle: *vehicle,
+            world,
+            margins,
+        }
+    }
+
+    /// The contact test: no margin at all.
+    pub fn contact(vehicle: &Vehicle, world: &'a World) -> Self {
+        ValidityChecker::new(vehicle, world, Margins::ZERO)
+    }
+
+    /// The same vehicle and world with other margins.
+    pub fn with_margins(&self, margins: Margins) -> Self {
+        ValidityChecker { margins, ..*self }
+    }
+
+    /// The margins kept.
+    pub fn margins(&self) -> Margins {
+        self.margins
+    }
+
+    /// The world checked against.
+    pub fn world(&self) -> &'a World {
+        self.world
+    }
+
+    /// The vehicle whose footprint is checked.
+    pub fn vehicle(&self) -> &Vehicle {
+        &self.vehicle
+    }
+
+    /// Clearance of the footprint at `pose`: over the margins, plain, and to what.
+    pub fn slack(&self, pose: Pose) -> Slack {
+        self.world
+            .slack(&OrientedRect::footprint(&self.vehicle, pose), &self.margins)
+    }
+
+    /// Whether the footprint at `pose` keeps every margin (by more than the contact
+    /// tolerance, as [`check_pose`](Self::check_pose)).
+    pub fn is_valid(&self, pose: Pose) -> bool {
+        self.check_pose(pose).is_ok()
+    }
+
+    /// The clearance over the margins at `pose`, or the contact.
+    pub fn check_pose(&self, pose: Pose) -> Result<f64, Contact> {
+        let sl = self.slack(pose);
+        if sl.slack_m < CONTACT_TOLERANCE_M {
+            return Err(Contact {
+                segment: 0,
+                s_m: 0.0,
+                pose,
+                obstacle: sl.obstacle,
+                slack_m: sl.slack_m,
+            });
+        }
+        Ok(sl.slack_m)
+    }
+
+    /// One segment by conservative advancement (see [`super::swept`]); `index` is
+    /// reported in a contact. Returns the smallest clearance over the margins met.
+    pub fn check_segment(&self, seg: &Segment, index: usize) -> Result<f64, Contact> {
+        sweep_segment(&self.vehicle, self.world, &self.margins, seg, index)
+    }
+
+    /// The whole path: the smallest clearance over the margins met, or the first contact.
+    pub fn check_path(&self, path: &Path) -> Result<f64, Contact> {
+        let mut min_slack = f64::INFINITY;
+        for (k, seg) in path.segments.iter().enumerate() {
+            min_slack = min_slack.min(self.check_segment(seg, k)?);
+        }
+        Ok(min_slack)
+    }
+
+    /// What the obstacle of a contact is, in words.
+    pub fn what(&self, obstacle: Option<usize>) -> String {
+        obstacle
+            .and_then(|k| self.world.obstacles.get(k))
+            .map_or("the drivable boundary".to_string(), |o| o.id.to_string())
+    }
+}

@@ -1,0 +1,537 @@
+//! The node search of hybrid A*: primitives, the analytic expansion to the goal (and to
+//! the ends of the escapes from a tight goal), and the path assembled from the nodes.
+
+use super::heuristic::{build_grid, search_area, Grid};
+use super::options::{check_options, HybridOptions};
+use super::{HybridPlan, PlanError, PlanStats};
+use crate::collision::swept::CONTACT_TOLERANCE_M;
+use crate::collision::{Margins, ValidityChecker, World};
+use crate::model::angle::wrap_pi;
+use crate::model::path::{Gear, Path, PathPoint, Segment};
+use crate::model::vehicle::{advance_arc, Pose, Vehicle};
+use crate::planning::rs_path;
+use glam::DVec2;
+use std::cmp::Ordering;
+use std::collections::{BinaryHeap, HashMap, HashSet};
+use std::f64::consts::TAU;
+use std::time::Instant;
+
+type Key = (i32, i32, i32);
+
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    pose: Pose,
+    g: f64,
+    parent: Option<usize>,
+    /// Primitive that led here: gear and steering fraction.
+    gear: Option<Gear>,
+    steer: f64,
+    slack: f64,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct QItem {
+    f: f64,
+    seq: u64,
+    node: usize,
+}
+
+impl PartialEq for QItem {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o) == Ordering::Equal
+    }
+}
+impl Eq for QItem {}
+impl PartialOrd for QItem {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for QItem {
+    /// Reversed, so that `BinaryHeap` pops the smallest `(f, seq)`.
+    fn cmp(&self, o: &Self) -> Ordering {
+        o.f.total_cmp(&self.f).then(o.seq.cmp(&self.seq))
+    }
+}
+
+/// Plans a path from `start` to `goal` that keeps `margins` from every obstacle and the
+/// boundary of `world`.
+///
+/// ```
+/// use autopark::collision::{Margins, World};
+/// use autopark::planning::hybrid_astar::{plan, HybridOptions};
+/// use autopark::model::vehicle::{Pose, Vehicle};
+/// let car = Vehicle::camry();
+/// // Open ground: the analytic expansion from the start solves it at once.
+/// let goal = Pose::new(10.0, 3.0, 0.0);
+/// let p = plan(&World::default(), &car, &Margins::uniform(0.1), Pose::default(), goal,
+///              &HybridOptions::default()).unwrap();
+/// let end = p.path.end().unwrap();
+/// assert!((end.x - 10.0).abs() < 1e-9 && (end.y - 3.0).abs() < 1e-9);
+/// assert_eq!(p.stats.expansions, 1);
+/// ```
+pub fn plan(
+    world: &World,
+    vehicle: &Vehicle,
+    margins: &Margins,
+    start: Pose,
+    goal: Pose,
+    opts: &HybridOptions,
+) -> Result<HybridPlan, PlanError> {
+    let t0 = Instant::now();
+    check_options(opts)?;
+    vehicle.validate().map_err(PlanError::InvalidVehicle)?;
+    for (which, p) in [("start", start), ("goal", goal)] {
+        if !p.is_finite() {
+            return Err(PlanError::NonFinitePose { which, pose: p });
+        }
+    }
+    let start = Pose::new(start.x, start.y, wrap_pi(start.theta));
+    let goal = Pose::new(goal.x, goal.y, wrap_pi(goal.theta));
+    let checker = ValidityChecker::new(vehicle, world, *margins);
+    for (which, p) in [("start", start), ("goal", goal)] {
+        let s = checker.slack(p);
+        if s.slack_m < CONTACT_TOLERANCE_M {
+            return Err(PlanError::PoseInCollision {
+                which,
+                slack_m: s.slack_m,
+                obstacle: s.obstacle,
+            });
+        }
+    }
+    let (lo, hi) = search_area(world, start, goal, opts.unbounded_margin_m);
+    let grid = build_grid(
+        world,
+        vehicle,
+        margins,
+        lo,
+        hi,
+        opts.xy_resolution_m,
+        goal.position(),
+    )?;
+    if grid.cell(start.position()).is_none() {
+        return Err(PlanError::OutsideArea { which: "start" });
+    }
+    let heuristic_ms = t0.elapsed().as_secs_f64() * 1e3;
+    Search::new(checker, opts, grid, lo, start, goal, t0, heuristic_ms).run()
+}
+
+/// The state of one search.
+struct Search<'a> {
+    checker: ValidityChecker<'a>,
+    opts: &'a HybridOptions,
+    grid: Grid,
+    lo: DVec2,
+    goal: Pose,
+    kappa: f64,
+    radius: f64,
+    reach: f64,
+    bin: f64,
+    t0: Instant,
+    stats: PlanStats,
+    nodes: Vec<Node>,
+    best: HashMap<Key, f64>,
+    closed: HashSet<Key>,
+    open: BinaryHeap<QItem>,
+    seq: u64,
+    escapes: Vec<Escape>,
+    since_try: usize,
+}
+
+impl<'a> Search<'a> {
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        checker: ValidityChecker<'a>,
+        opts: &'a HybridOptions,
+        grid: Grid,
+        lo: DVec2,
+        start: Pose,
+        goal: Pose,
+        t0: Instant,
+        heuristic_ms: f64,
+    ) -> Search<'a> {
+        let kappa = checker.vehicle().kappa_max() * opts.curvature_fraction;
+        let mut s = Search {
+            checker,
+            opts,
+            grid,
+            lo,
+            goal,
+            kappa,
+            radius: 1.0 / kappa,
+            reach: checker.vehicle().max_reach_from_rear_axle(),
+            bin: TAU / opts.heading_bins as f64,
+            t0,
+            stats: PlanStats {
+                heuristic_ms,
+                ..PlanStats::default()
+            },
+            nodes: vec![Node {
+                pose: start,
+                g: 0.0,
+                parent: None,
+                gear: None,
+                steer: 0.0,
+                slack: checker.slack(start).slack_m,
+            }],
+            best: HashMap::new(),
+            closed: HashSet::new(),
+            open: BinaryHeap::new(),
+            seq: 0,
+            escapes: Vec::new(),
+            since_try: usize::MAX,
+        };
+        s.open.push(QItem {
+            f: opts.heuristic_weight * s.rs_len(start).max(s.grid.dist_at(start.position())),
+            seq: s.seq,
+            node: 0,
+        });
+        let k = s.key_of(start);
+        s.best.insert(k, 0.0);
+        s.escapes = escapes(&checker, goal, kappa, opts);
+        s
+    }
+
+    fn key_of(&self, p: Pose) -> Key {
+        let q = (p.position() - self.lo) / self.grid.res;
+        let th = (p.theta.rem_euclid(TAU) / self.bin) as i32 % self.opts.heading_bins as i32;
+        (q.x.floor() as i32, q.y.floor() as i32, th)
+    }
+
+    fn rs_len(&self, p: Pose) -> f64 {
+        let g = self.goal;
+        reeds_shepp::solve((p.x, p.y, p.theta), (g.x, g.y, g.theta), self.radius)
+            .map_or(0.0, |r| r.length)
+    }
+
+    fn run(mut self) -> Result<HybridPlan, PlanError> {
+        while let Some(item) = self.open.pop() {
+            let Some(node) = self.nodes.get(item.node).copied() else {
+                continue;
+            };
+            let key = self.key_of(node.pose);
+            if !self.closed.insert(key) {
+                continue;
+            }
+            if self.stats.expansions >= self.opts.max_expansions {
+                return Err(PlanError::ExpansionBudget {
+                    limit: self.opts.max_expansions,
+                    elapsed_s: self.t0.elapsed().as_secs_f64(),
+                    analytic_attempts: self.stats.analytic_attempts,
+                });
+            }
+            if self.stats.expansions % 64 == 0
+                && self.t0.elapsed().as_secs_f64() > self.opts.max_time_s
+            {
+                return Err(PlanError::TimeBudget {
+                    limit_s: self.opts.max_time_s,
+                    expansions: self.stats.expansions,
+                });
+            }
+            self.stats.expansions += 1;
+            if let Some(plan) = self.analytic(item.node, node)? {
+                return Ok(plan);
+            }
+            self.expand(item.node, node);
+        }
+        Err(PlanError::Exhausted {
+            expansions: self.stats.expansions,
+            elapsed_s: self.t0.elapsed().as_secs_f64(),
+        })
+    }
+
+    /// The analytic expansion from `node` (when near the goal, or every
+    /// `analytic_every` expansions): the goal itself first, then the ends of the escapes
+    /// from a tight goal.
+    fn analytic(&mut self, index: usize, node: Node) -> Result<Option<HybridPlan>, PlanError> {
+        let opts = self.opts;
+        let h_rs = self.rs_len(node.pose);
+        self.since_try = self.since_try.saturating_add(1);
+        if !(h_rs <= opts.analytic_near_m || self.since_try >= opts.analytic_every) {
+            return Ok(None);
+        }
+        self.since_try = 0;
+        self.stats.analytic_attempts += 1;
+        let use_escapes = self.stats.expansions > opts.escape_after_expansions;
+        let targets = std::iter::once((self.goal, None)).chain(
+            self.escapes
+                .iter()
+                .filter(|_| use_escapes)
+                .map(|e| (e.end, Some(e))),
+        );
+        for (target, escape) in targets {
+            let Some(mut tail) = clear_tail(&self.checker, node.pose, target, self.radius, opts)?
+            else {
+                continue;
+            };
+            if let Some(e) = escape {
+                tail.segments.extend(e.back.iter().cloned());
+            }
+            let mut stats = self.stats;
+            stats.cost =
+                node.g + segments_cost(&tail.segments, node.gear, node.steer, self.kappa, opts);
+            let path = assemble(&self.nodes, index, tail, self.kappa, opts);
+            stats.min_clearance_m = self.checker.check_path(&path).unwrap_or_else(|c| c.slack_m);
+            stats.elapsed_ms = self.t0.elapsed().as_secs_f64() * 1e3;
+            return Ok(Some(HybridPlan { path, stats }));
+        }
+        Ok(None)
+    }
+
+    /// Pushes the clear successors of `node` by every primitive.
+    fn expand(&mut self, index: usize, node: Node) {
+        let opts = self.opts;
+        for gear in [Gear::Forward, Gear::Reverse] {
+            for &frac in &opts.steer_fractions {
+                let k = frac * self.kappa;
+                let ds = gear.sign() * opts.step_m;
+                let end = advance_arc(node.pose, ds, k * ds);
+                let end = Pose::new(end.x, end.y, wrap_pi(end.theta));
+                let ckey = self.key_of(end);
+                if self.closed.contains(&ckey) {
+                    continue;
+                }
+                let gd = self.grid.dist_at(end.position());
+                if !gd.is_finite() {
+                    continue;
+                }
+                let mut cost = opts.step_m
+                    * if gear == Gear::Reverse {
+                        opts.reverse_cost
+                    } else {
+                        1.0
+                    }
+                    + opts.steer_cost * frac.abs() * opts.step_m
+                    + opts.steer_change_cost * (frac - node.steer).abs();
+                if node.gear.is_some_and(|g| g != gear) {
+                    cost += opts.gear_change_cost_m;
+                }
+                let g = node.g + cost;
+                if self.best.get(&ckey).is_some_and(|&b| b <= g) {
+                    continue;
+                }
+                let s1 = self.checker.slack(end).slack_m;
+                if s1 < CONTACT_TOLERANCE_M {
+                    continue;
+                }
+                let motion = opts.step_m + self.reach * (k * opts.step_m).abs();
+                if node.slack + s1 <= motion + 2.0 * CONTACT_TOLERANCE_M {
+                    self.stats.sampled_checks += 1;
+                    let seg = Segment::arc(node.pose, k, opts.step_m, gear, opts.sample_spacing_m);
+                    if self.checker.check_segment(&seg, 0).is_err() {
+                        continue;
+                    }
+                }
+                self.best.insert(ckey, g);
+                self.nodes.push(Node {
+                    pose: end,
+                    g,
+                    parent: Some(index),
+                    gear: Some(gear),
+                    steer: frac,
+                    slack: s1,
+                });
+                self.seq += 1;
+                self.stats.generated += 1;
+                self.open.push(QItem {
+                    f: g + opts.heuristic_weight * self.rs_len(end).max(gd),
+                    seq: self.seq,
+                    node: self.nodes.len() - 1,
+                });
+            }
+        }
+    }
+}
+
+/// The first of the `analytic_candidates` shortest Reeds-Shepp paths from `from` to
+/// `to` that keeps the margins, if any.
+fn clear_tail(
+    checker: &ValidityChecker,
+    from: Pose,
+    to: Pose,
+    radius: f64,
+    o: &HybridOptions,
+) -> Result<Option<Path>, PlanError> {
+    let a = (from.x, from.y, from.theta);
+    let b = (to.x, to.y, to.theta);
+    let words = if o.analytic_candidates <= 1 {
+        vec![reeds_shepp::solve(a, b, radius)?]
+    } else {
+        let mut all = reeds_shepp::all_paths(a, b, radius);
+        all.sort_by(|p, q| p.length.total_cmp(&q.length));
+        all.dedup_by(|p, q| (p.length - q.length).abs() < 1e-9 && p.word() == q.word());
+        all.truncate(o.analytic_candidates);
+        all
+    };
+    for rs in &words {
+        let tail = rs_path::to_path(rs, from, radius, o.sample_spacing_m)?;
+        if !coarse_contact(checker, &tail, o.coarse_check_m) && checker.check_path(&tail).is_ok() {
+            return Ok(Some(tail));
+        }
+    }
+    Ok(None)
+}
+
+/// Whether a sample of `path` every `spacing` metres (and its end) breaks a margin.
+/// Most analytic expansions fail, and usually at a pose that plainly overlaps an
+/// obstacle; this finds those with a few slack evaluations, before the exact swept
+/// check (which creeps along in steps of the clearance) is run on the rest.
+fn coarse_contact(checker: &ValidityChecker, path: &Path, spacing: f64) -> bool {
+    for seg in &path.segments {
+        let mut next = 0.0;
+        let n = seg.points.len();
+        for (i, p) in seg.points.iter().enumerate() {
+            if p.s + 1e-12 < next && i + 1 != n {
+                continue;
+            }
+            next = p.s + spacing;
+            if checker.slack(p.pose).slack_m < CONTACT_TOLERANCE_M {
+                return true;
+            }
+        }
+    }
+    false
+}
+
+/// Search cost of driving `segs` after a primitive of `gear` and steering `steer`, with
+/// the primitives' terms (steering read from each sample's curvature).
+fn segments_cost(
+    segs: &[Segment],
+    mut gear: Option<Gear>,
+    mut steer: f64,
+    kappa: f64,
+    o: &HybridOptions,
+) -> f64 {
+    let mut c = 0.0;
+    for seg in segs {
+        if gear.is_some_and(|g| g != seg.gear) {
+            c += o.gear_change_cost_m;
+        }
+        gear = Some(seg.gear);
+        let mult = if seg.gear == Gear::Reverse {
+            o.reverse_cost
+        } else {
+            1.0
+        };
+        for w in seg.points.windows(2) {
+            if let [a, b] = w {
+                let ds = (b.s - a.s).abs();
+                let frac = a.kappa / kappa;
+                c += ds * (mult + o.steer_cost * frac.abs())
+                    + o.steer_change_cost * (frac - steer).abs();
+                steer = frac;
+            }
+        }
+    }
+    c
+}
+
+/// A way out of a tight goal: full-lock moves alternating gears, each as long as the
+/// margins allow, until the footprint has `escape_clearance_m` of clearance.
+struct Escape {
+    /// Where the escape ends (clear of the tight spot).
+    end: Pose,
+    /// The escape driven backwards: from `end` to the goal, in driving order.
+    back: Vec<Segment>,
+}
+
+/// Escapes from the goal, turning either way and starting in either gear. Forward with
+/// left lock and reverse with right lock both turn the car left, so the heading keeps
+/// growing (or, mirrored, shrinking) while the car wiggles out of a space that is too
+/// short to leave in one move, the way a driver leaves a tight parallel space.
+fn escapes(checker: &ValidityChecker, goal: Pose, kappa: f64, o: &HybridOptions) -> Vec<Escape> {
+    let clear = |p: Pose| checker.slack(p).slack_m;
+    let mut out = Vec::new();
+    if o.escape_moves == 0 || clear(goal) >= o.escape_clearance_m {
+        return out;
+    }
+    for (fwd_turn, rev_turn) in [(1.0, -1.0), (-1.0, 1.0), (1.0, 1.0), (-1.0, -1.0)] {
+        for first in [Gear::Forward, Gear::Reverse] {
+            let mut pose = goal;
+            let mut gear = first;
+            let mut moves: Vec<Segment> = Vec::new();
+            for _ in 0..o.escape_moves {
+                let k = kappa
+                    * if gear == Gear::Forward {
+                        fwd_turn
+                    } else {
+                        rev_turn
+                    };
+                let probe = Segment::arc(pose, k, o.escape_move_max_m, gear, o.sample_spacing_m);
+                let d = match checker.check_segment(&probe, 0) {
+                    Ok(_) => o.escape_move_max_m,
+                    Err(c) => (c.s_m - 0.01).max(0.0),
+                };
+                if d < 0.02 {
+                    break;
+                }
+                let seg = Segment::arc(pose, k, d, gear, o.sample_spacing_m);
+                let Some(end) = seg.end() else { break };
+                if checker.check_segment(&seg, 0).is_err() {
+                    break;
+                }
+                moves.push(seg);
+                pose = Pose::new(end.x, end.y, wrap_pi(end.theta));
+                if clear(pose) >= o.escape_clearance_m {
+                    out.push(Escape {
+                        end: pose,
+                        back: moves.iter().rev().map(Segment::reversed).collect(),
+                    });
+                    break;
+                }
+                gear = gear.flip();
+            }
+        }
+    }
+    out
+}
+
+/// The primitives from the start to `last`, then the analytic tail, merged into one
+/// segment per gear run with continuous heading.
+fn assemble(nodes: &[Node], last: usize, tail: Path, kappa: f64, o: &HybridOptions) -> Path {
+    let mut chain = Vec::new();
+    let mut at = Some(last);
+    while let Some(i) = at {
+        let Some(n) = nodes.get(i) else { break };
+        chain.push(*n);
+        at = n.parent;
+    }
+    chain.reverse();
+    let mut pieces: Vec<Segment> = Vec::new();
+    for w in chain.windows(2) {
+        if let [a, b] = w {
+            let gear = b.gear.unwrap_or(Gear::Forward);
+            pieces.push(Segment::arc(
+                a.pose,
+                b.steer * kappa,
+                o.step_m,
+                gear,
+                o.sample_spacing_m,
+            ));
+        }
+    }
+    pieces.extend(tail.segments);
+    let mut out: Vec<Segment> = Vec::new();
+    let mut last_theta: Option<f64> = None;
+    for mut seg in pieces {
+        for p in &mut seg.points {
+            if let Some(prev) = last_theta {
+                p.pose.theta = prev + wrap_pi(p.pose.theta - prev);
+            }
+            last_theta = Some(p.pose.theta);
+        }
+        match out.last_mut() {
+            Some(prev) if prev.gear == seg.gear => {
+                let offset = prev.length_m();
+                prev.points
+                    .extend(seg.points.iter().skip(1).map(|p| PathPoint {
+                        pose: p.pose,
+                        kappa: p.kappa,
+                        s: p.s + offset,
+                    }));
+            }
+            _ => out.push(seg),
+        }
+    }
+    Path::new(out)
+}
