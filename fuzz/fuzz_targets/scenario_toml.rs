@@ -4,6 +4,6 @@ use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
     if let Ok(text) = std::str::from_utf8(data) {
-        let _ = autopark::model::scenario::Scenario::from_toml(text, "fuzz.toml");
+        let _ = autopark::io::scenario_toml::parse(text, "fuzz.toml");
     }
 });

@@ -4,6 +4,6 @@ use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
     if let Ok(text) = std::str::from_utf8(data) {
-        let _ = autopark::sim::tpcap::parse("fuzz.csv", text);
+        let _ = autopark::io::tpcap_csv::parse("fuzz.csv", text);
     }
 });

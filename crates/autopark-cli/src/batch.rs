@@ -2,9 +2,7 @@
 //! histograms.
 
 use crate::plot::init_font;
-use crate::run::load_controller;
 use anyhow::{bail, Context, Result};
-use autopark::model::scenario::Scenario;
 use autopark::sim::batch::{
     parse_noise, run_batch, summarise, BatchConfig, BatchRow, BatchSummary, CacheStrategy,
 };
@@ -54,7 +52,7 @@ pub struct Args {
 
 /// `autopark batch`.
 pub fn run(args: Args) -> Result<()> {
-    let sc = Scenario::load(&args.scenario)
+    let sc = crate::files::scenario(&args.scenario)
         .with_context(|| format!("loading {}", args.scenario.display()))?;
     let cache = match args.cache.as_str() {
         "neighbours" => CacheStrategy::default(),
@@ -72,7 +70,7 @@ pub fn run(args: Args) -> Result<()> {
         time_limit_s: args.time_limit_s,
     };
     cfg.validate()?;
-    let ctrl = load_controller(args.controller.as_deref(), &sc)?;
+    let ctrl = crate::files::controller(args.controller.as_deref(), Some(&sc))?;
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating {}", args.out.display()))?;
 

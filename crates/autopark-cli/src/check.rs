@@ -2,7 +2,6 @@
 
 use anyhow::{Context, Result};
 use autopark::manoeuvre::feasibility::eq7;
-use autopark::model::scenario::Scenario;
 use std::path::PathBuf;
 
 /// Arguments of `autopark check`.
@@ -14,7 +13,7 @@ pub struct Args {
 
 /// Runs the check; fails (exit 1) when the file is invalid or a space fails Eq. 7.
 pub fn run(args: Args) -> Result<()> {
-    let sc = Scenario::load(&args.scenario)
+    let sc = crate::files::scenario(&args.scenario)
         .with_context(|| format!("checking {}", args.scenario.display()))?;
     println!(
         "{}: valid; {} spaces ({} occupied), {} obstacles, {} events",

@@ -119,7 +119,7 @@ pub fn setup(
             dt_secs: dt_default,
         });
     };
-    let sc = Scenario::load(path).with_context(|| format!("loading {}", path.display()))?;
+    let sc = crate::files::scenario(path).with_context(|| format!("loading {}", path.display()))?;
     let goal = match goal {
         Some(g) => g,
         None => sc
@@ -137,21 +137,6 @@ pub fn setup(
         dt_secs: sc.controller.dt_s,
         scenario: Some(sc),
     })
-}
-
-/// Loads the controller: an explicit FLL file, the scenario's, or the built-in one.
-pub fn controller(explicit: Option<&Path>, sc: Option<&Scenario>) -> Result<TwoStageController> {
-    match (explicit, sc) {
-        (_, Some(sc)) => crate::run::load_controller(explicit, sc),
-        (Some(p), None) => {
-            let text = std::fs::read_to_string(p)
-                .with_context(|| format!("reading controller {}", p.display()))?;
-            TwoStageController::from_fll(&text).with_context(|| {
-                format!("--controller {}: not a two-stage controller", p.display())
-            })
-        }
-        (None, None) => Ok(TwoStageController::paper_unoptimised()),
-    }
 }
 
 /// Converts a plotters error (not `Send`/`Sync`) into an anyhow error.
@@ -490,7 +475,7 @@ pub fn run(args: Args) -> Result<()> {
         args.reverse,
         None,
     )?;
-    let mut ctrl = controller(args.controller.as_deref(), setup.scenario.as_ref())?;
+    let mut ctrl = crate::files::controller(args.controller.as_deref(), setup.scenario.as_ref())?;
     let run = drive_run(&mut ctrl, &setup)?;
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating {}", args.out.display()))?;

@@ -3,6 +3,7 @@
 mod batch;
 mod check;
 mod drive;
+mod files;
 mod fuzzy_cmd;
 mod net;
 mod paper;

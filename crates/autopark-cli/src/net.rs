@@ -3,7 +3,6 @@
 use anyhow::{bail, Context, Result};
 use autopark::kernel::{Goal, Kernel, KernelError, LocalNet, LotRoute, MoveKind, Region, RouteSet};
 use autopark::model::path::Gear;
-use autopark::model::scenario::Scenario;
 use petri::{Marking, Net};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -99,7 +98,7 @@ fn demo_case() -> Result<(Net, Marking, Vec<LotRoute>)> {
 
 /// The lot net of a scenario and the kernel's routes from the car's start.
 fn lot(path: &Path) -> Result<(Net, Marking, Vec<LotRoute>)> {
-    let sc = Scenario::load(path).with_context(|| format!("loading {}", path.display()))?;
+    let sc = crate::files::scenario(path).with_context(|| format!("loading {}", path.display()))?;
     let kernel =
         Kernel::new(&sc).with_context(|| format!("building the lot net of {}", path.display()))?;
     let lot = kernel.lot();

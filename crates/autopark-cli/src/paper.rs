@@ -12,7 +12,8 @@ use autopark::control::{seek_goal, DriveOptions, TrackOptions, TwoStageControlle
 use autopark::manoeuvre::quintic::Quintic;
 use autopark::manoeuvre::regions::{region_map, world_for_space, Grid, Manoeuvre};
 use autopark::model::path::{Gear, Path as RefPath};
-use autopark::model::scenario::{Family, Scenario};
+use autopark::model::scenario::Scenario;
+use autopark::model::settings::Family;
 use autopark::model::vehicle::{Pose, Vehicle};
 use clap::Parser;
 use glam::DVec2;
@@ -89,7 +90,8 @@ pub fn run(args: Args) -> Result<()> {
     }
     let scen = |n: &str| sc_dir.join(n).display().to_string();
     let dir = |n: &str| out.join(n).display().to_string();
-    let load = |n: &str| Scenario::load(&sc_dir.join(n)).with_context(|| format!("loading {n}"));
+    let load =
+        |n: &str| crate::files::scenario(&sc_dir.join(n)).with_context(|| format!("loading {n}"));
     let mut entries = Vec::new();
 
     // Fig. 2

@@ -111,7 +111,7 @@ fn config(args: &Args, sc: &Scenario) -> Result<OptimiserConfig> {
 
 /// `autopark plan`.
 pub fn run(args: Args) -> Result<()> {
-    let sc = Scenario::load(&args.scenario)
+    let sc = crate::files::scenario(&args.scenario)
         .with_context(|| format!("loading {}", args.scenario.display()))?;
     let cfg = config(&args, &sc)?;
     let occupied: BTreeMap<String, bool> = sc

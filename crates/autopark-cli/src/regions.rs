@@ -3,7 +3,8 @@
 use crate::plot::{bounds, draw_lot, init_font, size_for};
 use anyhow::{Context, Result};
 use autopark::manoeuvre::regions::{region_map, Grid, Region, RegionMap};
-use autopark::model::scenario::{Family, Scenario};
+use autopark::model::scenario::Scenario;
+use autopark::model::settings::Family;
 use plotters::prelude::*;
 use std::path::PathBuf;
 
@@ -41,7 +42,7 @@ pub fn run(args: Args) -> Result<()> {
     if !(args.step.is_finite() && args.step >= 0.01 && args.step <= 2.0) {
         anyhow::bail!("--step {}: must be a grid step in [0.01, 2] m", args.step);
     }
-    let sc = Scenario::load(&args.scenario)
+    let sc = crate::files::scenario(&args.scenario)
         .with_context(|| format!("loading {}", args.scenario.display()))?;
     let family = args.family.unwrap_or(sc.planner.family);
     let spaces: Vec<_> = match &args.space {

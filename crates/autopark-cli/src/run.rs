@@ -38,23 +38,6 @@ pub struct DemoArgs {
     out: PathBuf,
 }
 
-/// Loads the controller: an explicit file, the scenario's, or the built-in default.
-pub fn load_controller(explicit: Option<&Path>, sc: &Scenario) -> Result<TwoStageController> {
-    let from_scenario = sc.controller.file.as_ref().map(|f| match &sc.base_dir {
-        Some(d) => d.join(f),
-        None => PathBuf::from(f),
-    });
-    match explicit.map(Path::to_path_buf).or(from_scenario) {
-        Some(p) => {
-            let text = std::fs::read_to_string(&p)
-                .with_context(|| format!("reading controller {}", p.display()))?;
-            TwoStageController::from_fll(&text)
-                .with_context(|| format!("loading controller {}", p.display()))
-        }
-        None => Ok(TwoStageController::paper_unoptimised()),
-    }
-}
-
 /// The route source the CLI uses: the lot's Petri net kernel.
 pub fn route_source(sc: &Scenario) -> Result<Box<dyn RouteSource>> {
     let k = KernelRoutes::new(sc)
@@ -125,12 +108,12 @@ pub fn print_summary(r: &RunRecord, out: &Path) {
 
 /// `autopark run`.
 pub fn run(args: RunArgs) -> Result<()> {
-    let mut sc = Scenario::load(&args.scenario)
+    let mut sc = crate::files::scenario(&args.scenario)
         .with_context(|| format!("loading {}", args.scenario.display()))?;
     if let Some(s) = args.seed {
         sc.seed = s;
     }
-    let mut ctrl = load_controller(args.controller.as_deref(), &sc)?;
+    let mut ctrl = crate::files::controller(args.controller.as_deref(), Some(&sc))?;
     let r = run_scenario(&sc, &mut ctrl, &args.out)?;
     print_summary(&r, &args.out);
     Ok(())
@@ -138,7 +121,7 @@ pub fn run(args: RunArgs) -> Result<()> {
 
 /// `autopark demo`: the paper's movie 3.
 pub fn demo(args: DemoArgs) -> Result<()> {
-    let sc = Scenario::from_toml(
+    let sc = autopark::io::scenario_toml::parse(
         DEMO_SCENARIO,
         "scenarios/movie3-space-taken-while-driving.toml (built in)",
     )?;

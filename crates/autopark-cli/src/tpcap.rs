@@ -5,7 +5,7 @@ use anyhow::{Context, Result};
 use autopark::collision::Margins;
 use autopark::control::TwoStageController;
 use autopark::io::run_record::Outcome;
-use autopark::sim::tpcap::{read, solve, tpcap_vehicle, SolveOptions, Solved};
+use autopark::sim::tpcap::{solve, tpcap_vehicle, SolveOptions, Solved};
 use clap::Parser;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -29,7 +29,8 @@ pub struct Args {
 
 /// Runs the command.
 pub fn run(a: Args) -> Result<()> {
-    let case = read(&a.case).with_context(|| format!("reading case {}", a.case.display()))?;
+    let case = crate::files::tpcap_case(&a.case)
+        .with_context(|| format!("reading case {}", a.case.display()))?;
     let car = tpcap_vehicle();
     let mut opts = SolveOptions {
         margins: Margins::uniform(a.margin),

@@ -2,9 +2,7 @@
 //! closed-loop run (paper §4.2, Eqs. 16-18), with the paper's Figs. 19-21 before
 //! and after.
 
-use crate::drive::{
-    controller, draw_responses, draw_trajectories, drive_run, parse_pose, pe, setup, show,
-};
+use crate::drive::{draw_responses, draw_trajectories, drive_run, parse_pose, pe, setup, show};
 use anyhow::{bail, Context, Result};
 use autopark::control::tuning::{tune, TuningCase, TuningOptions};
 use autopark::model::vehicle::Pose;
@@ -72,7 +70,7 @@ pub fn run(args: Args) -> Result<()> {
         args.reverse,
         paper,
     )?;
-    let base = controller(args.controller.as_deref(), setup.scenario.as_ref())?;
+    let base = crate::files::controller(args.controller.as_deref(), setup.scenario.as_ref())?;
     let mut opts = TuningOptions::default();
     opts.ga.population = args.population;
     opts.ga.generations = args.generations;

@@ -4,9 +4,9 @@
 //! Only the planning is timed: each case is parsed and moved to its local frame once.
 
 use autopark::collision::Margins;
-use autopark::model::scenario::Scenario;
+use autopark::io::tpcap_csv::parse;
 use autopark::planning::hybrid_astar::{plan, HybridOptions};
-use autopark::sim::tpcap::{parse, tpcap_vehicle};
+use autopark::sim::tpcap::tpcap_vehicle;
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 
@@ -45,7 +45,8 @@ fn bench(c: &mut Criterion) {
         env!("CARGO_MANIFEST_DIR"),
         "/../../scenarios/paper-single-space.toml"
     );
-    match Scenario::load(std::path::Path::new(file)) {
+    let text = std::fs::read_to_string(file).unwrap_or_default();
+    match autopark::io::scenario_toml::parse(&text, file) {
         Ok(sc) => match sc.space("S2").map(|s| s.goal_pose(&sc.vehicle)) {
             Some(goal) => {
                 let world = sc.world();

@@ -4,7 +4,7 @@
 //! both together, and the kernel's routes.
 
 use autopark::kernel::{Kernel, LotGeometry, LotNet};
-use autopark::model::scenario::{Family, Scenario};
+use autopark::model::settings::Family;
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::fmt::Write;
 
@@ -46,8 +46,8 @@ fn lot_toml(per_row: usize) -> String {
 }
 
 fn bench(c: &mut Criterion) {
-    let sc =
-        Scenario::from_toml(&lot_toml(20), "generated-lot.toml").expect("generated lot is valid");
+    let sc = autopark::io::scenario_toml::parse(&lot_toml(20), "generated-lot.toml")
+        .expect("generated lot is valid");
     let geometry = LotGeometry::compute(&sc).expect("geometry");
     let lot = LotNet::build(&sc).expect("lot net");
     let g = lot

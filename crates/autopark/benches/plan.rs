@@ -170,7 +170,7 @@ fn breakdown(sc: &Scenario, caches: &[SpaceCache], routes: &[RouteSpec], total_m
 }
 
 fn bench(c: &mut Criterion) {
-    let Ok(sc) = Scenario::from_toml(SCENARIO, "scenarios/paper-lot.toml") else {
+    let Ok(sc) = autopark::io::scenario_toml::parse(SCENARIO, "scenarios/paper-lot.toml") else {
         eprintln!("paper-lot.toml does not load");
         return;
     };

@@ -1,13 +1,17 @@
 //! Region map of one space at 0.1 m over 20 m x 8 m, per family, on one core.
 
 use autopark::manoeuvre::regions::{region_map, Grid};
-use autopark::model::scenario::{Family, Scenario};
+use autopark::model::settings::Family;
 use criterion::{criterion_group, criterion_main, Criterion};
 
 fn bench(c: &mut Criterion) {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../scenarios/paper-single-space.toml");
-    let sc = Scenario::load(&path).expect("shipped scenario loads");
+    let sc = autopark::io::scenario_toml::parse(
+        &std::fs::read_to_string(&path).expect("readable scenario file"),
+        &path.display().to_string(),
+    )
+    .expect("shipped scenario loads");
     let space = sc.space("S2").expect("S2 exists").clone();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(1)

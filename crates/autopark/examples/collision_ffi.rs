@@ -132,7 +132,14 @@ pub unsafe extern "C" fn autopark_world_load(path: *const c_char) -> *mut c_void
         let Some(p) = (unsafe { c_str(path, "path") }) else {
             return std::ptr::null_mut();
         };
-        match Scenario::load(std::path::Path::new(p)) {
+        let text = match std::fs::read_to_string(p) {
+            Ok(t) => t,
+            Err(e) => {
+                set_error(format!("{p}: cannot read: {e}"));
+                return std::ptr::null_mut();
+            }
+        };
+        match autopark::io::scenario_toml::parse(&text, p) {
             Ok(scenario) => {
                 let world = scenario.world();
                 Box::into_raw(Box::new(Handle { world, scenario })) as *mut c_void

@@ -7,7 +7,8 @@
 
 use autopark::collision::Margins;
 use autopark::manoeuvre::regions::{region_map, Grid};
-use autopark::model::scenario::{Family, Scenario};
+use autopark::model::scenario::Scenario;
+use autopark::model::settings::Family;
 
 fn lot(len: f64, margins: &Margins) -> Scenario {
     let c2 = 6.5 + 0.5 * len;
@@ -48,7 +49,7 @@ occupied = true
         p = margins.parked_car_m,
         o = margins.other_m,
     );
-    Scenario::from_toml(&text, "generated").expect("generated lot is valid")
+    autopark::io::scenario_toml::parse(&text, "generated").expect("generated lot is valid")
 }
 
 fn enterable(len: f64, family: Family, margins: &Margins, step: f64) -> bool {

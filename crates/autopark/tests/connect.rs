@@ -17,7 +17,11 @@ fn load(name: &str) -> Scenario {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../scenarios")
         .join(name);
-    Scenario::load(&path).unwrap()
+    autopark::io::scenario_toml::parse(
+        &std::fs::read_to_string(&path).expect("readable scenario file"),
+        &path.display().to_string(),
+    )
+    .unwrap()
 }
 
 fn occupancy(sc: &Scenario) -> BTreeMap<String, bool> {

@@ -23,7 +23,11 @@ use std::sync::OnceLock;
 fn lot() -> Scenario {
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-lot.toml");
-    Scenario::load(&path).expect("shipped scenario")
+    autopark::io::scenario_toml::parse(
+        &std::fs::read_to_string(&path).expect("readable scenario file"),
+        &path.display().to_string(),
+    )
+    .expect("shipped scenario")
 }
 
 fn caches() -> Vec<SpaceCache> {

@@ -15,7 +15,11 @@ use std::collections::BTreeMap;
 fn load() -> Scenario {
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/forward-bays.toml");
-    Scenario::load(&path).unwrap()
+    autopark::io::scenario_toml::parse(
+        &std::fs::read_to_string(&path).expect("readable scenario file"),
+        &path.display().to_string(),
+    )
+    .unwrap()
 }
 
 #[test]

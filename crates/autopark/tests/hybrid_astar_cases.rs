@@ -5,8 +5,9 @@
 
 use autopark::collision::{Margins, ValidityChecker};
 use autopark::control::TwoStageController;
+use autopark::io::tpcap_csv::TpcapCase;
 use autopark::model::vehicle::{Pose, Vehicle};
-use autopark::sim::tpcap::{solve, tpcap_vehicle, SolveOptions, Solved, TpcapCase};
+use autopark::sim::tpcap::{solve, tpcap_vehicle, SolveOptions, Solved};
 use glam::DVec2;
 use std::f64::consts::FRAC_PI_2;
 

@@ -17,7 +17,11 @@ fn scenario() -> &'static Scenario {
     static S: OnceLock<Scenario> = OnceLock::new();
     S.get_or_init(|| {
         let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-lot.toml");
-        Scenario::load(&p).expect("shipped scenario loads")
+        autopark::io::scenario_toml::parse(
+            &std::fs::read_to_string(&p).expect("readable scenario file"),
+            &p.display().to_string(),
+        )
+        .expect("shipped scenario loads")
     })
 }
 
@@ -339,7 +343,7 @@ fn lot_net_without_the_kernel() {
 /// The paper lot turned by `deg` about the origin: every point, heading and the
 /// start. Nothing in the lot net may depend on the aisle running along x.
 fn rotated_paper_lot(deg: f64) -> Scenario {
-    use autopark::model::scenario::ScenarioFile;
+    use autopark::io::scenario_toml::ScenarioFile;
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-lot.toml");
     let text = std::fs::read_to_string(p).unwrap();
     let mut raw: ScenarioFile = toml::from_str(&text).unwrap();
@@ -357,7 +361,7 @@ fn rotated_paper_lot(deg: f64) -> Scenario {
     raw.start.x = x;
     raw.start.y = y;
     raw.start.theta_deg += deg;
-    Scenario::from_file(raw, "paper-lot turned").unwrap()
+    autopark::io::scenario_toml::check(raw, "paper-lot turned").unwrap()
 }
 
 #[test]

@@ -71,7 +71,7 @@ fn text(p: &Path) -> String {
 }
 
 fn scenario(p: &Path) -> Result<(), String> {
-    autopark::model::scenario::Scenario::load(p)
+    autopark::io::scenario_toml::parse(&text(p), &p.display().to_string())
         .map(|_| ())
         .map_err(|e| e.to_string())
 }
@@ -237,7 +237,7 @@ fn fcl_files() {
 #[test]
 fn tpcap_files() {
     let got = run_all("tpcap", &|p: &Path| {
-        autopark::sim::tpcap::read(p)
+        autopark::io::tpcap_csv::parse(&p.display().to_string(), &text(p))
             .map(|_| ())
             .map_err(|e| e.to_string())
     });

@@ -1,13 +1,18 @@
 //! Ready-for-parking regions of the shipped scenarios.
 
 use autopark::manoeuvre::regions::{region_map, Grid, Region};
-use autopark::model::scenario::{Family, Scenario};
+use autopark::model::scenario::Scenario;
+use autopark::model::settings::Family;
 
 fn load(name: &str) -> Scenario {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../scenarios")
         .join(name);
-    Scenario::load(&path).unwrap()
+    autopark::io::scenario_toml::parse(
+        &std::fs::read_to_string(&path).expect("readable scenario file"),
+        &path.display().to_string(),
+    )
+    .unwrap()
 }
 
 fn coarse() -> Grid {

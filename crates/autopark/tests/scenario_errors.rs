@@ -1,7 +1,7 @@
 //! Every validation rule of a scenario answers with an error that names the file, the
 //! field, the value and the rule; never a panic.
 
-use autopark::model::scenario::{Scenario, ScenarioError};
+use autopark::model::scenario::ScenarioError;
 
 const BASE: &str = r#"
 drivable = [[-6.0, -1.0], [32.0, -1.0], [32.0, 8.5], [-6.0, 8.5]]
@@ -29,7 +29,7 @@ fn with(table: &str) -> String {
 }
 
 fn err(text: &str) -> ScenarioError {
-    Scenario::from_toml(text, "bad.toml").expect_err("must be rejected")
+    autopark::io::scenario_toml::parse(text, "bad.toml").expect_err("must be rejected")
 }
 
 fn invalid(text: &str, field: &str, rule_part: &str) {
@@ -54,7 +54,7 @@ fn invalid(text: &str, field: &str, rule_part: &str) {
 
 #[test]
 fn base_is_valid() {
-    Scenario::from_toml(BASE, "ok.toml").unwrap();
+    autopark::io::scenario_toml::parse(BASE, "ok.toml").unwrap();
 }
 
 #[test]
@@ -204,9 +204,6 @@ fn unknown_fields_and_wrong_types_are_parse_errors_with_lines() {
             other => panic!("expected a parse error, got {other}"),
         }
     }
-    // A missing file names the path.
-    let e = Scenario::load(std::path::Path::new("/nonexistent/x.toml")).unwrap_err();
-    assert!(e.to_string().contains("/nonexistent/x.toml"));
 }
 
 #[test]

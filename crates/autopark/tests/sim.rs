@@ -10,7 +10,11 @@ fn load(name: &str) -> Scenario {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../scenarios")
         .join(name);
-    Scenario::load(&path).unwrap()
+    autopark::io::scenario_toml::parse(
+        &std::fs::read_to_string(&path).expect("readable scenario file"),
+        &path.display().to_string(),
+    )
+    .unwrap()
 }
 
 fn run(name: &str) -> RunRecord {
@@ -91,7 +95,7 @@ fn paper_lot_parks() {
 #[test]
 fn mixed_lot_bays_have_ready_regions_and_movie3_crosses_space_types() {
     use autopark::manoeuvre::regions::{region_map, Grid};
-    use autopark::model::scenario::Family;
+    use autopark::model::settings::Family;
     use autopark::model::space::SpaceKind;
     let sc = load("mixed-lot.toml");
     let grid = Grid {

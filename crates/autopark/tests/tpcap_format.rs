@@ -2,7 +2,14 @@
 //! the rule. Files are written to a temporary directory and read back, so the file name
 //! in the message is the one on disk.
 
-use autopark::sim::tpcap::{read, tpcap_vehicle, Position, TpcapErrorKind};
+use autopark::sim::tpcap::tpcap_vehicle;
+
+/// Reads a case file as the CLI does: the text, then the parser, named by its path.
+fn read(path: &std::path::Path) -> Result<TpcapCase, TpcapError> {
+    let text = std::fs::read_to_string(path).expect("the test wrote this file");
+    autopark::io::tpcap_csv::parse(&path.display().to_string(), &text)
+}
+use autopark::io::tpcap_csv::{Position, TpcapCase, TpcapError, TpcapErrorKind};
 use std::path::PathBuf;
 
 fn write(name: &str, text: &str) -> PathBuf {
@@ -151,14 +158,6 @@ fn trailing_junk_and_holes_are_refused() {
             at: Position { token: 5, line: 1 }
         }
     );
-}
-
-#[test]
-fn a_missing_file_is_an_io_error_naming_it() {
-    let path = std::env::temp_dir().join("autopark-no-such-case.csv");
-    let e = read(&path).expect_err("missing");
-    assert!(matches!(e.kind, TpcapErrorKind::Io(_)));
-    assert!(e.to_string().contains("autopark-no-such-case.csv"));
 }
 
 #[test]

@@ -6,6 +6,7 @@
 //! is used as an oracle in the property tests.
 
 pub mod distance;
+pub mod hull;
 pub mod intersect;
 pub mod polygon;
 pub mod rect;

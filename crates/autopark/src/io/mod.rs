@@ -1,3 +1,5 @@
 //! File formats as text: the domain parses strings and readers and never opens a file.
 
 pub mod run_record;
+pub mod scenario_toml;
+pub mod tpcap_csv;

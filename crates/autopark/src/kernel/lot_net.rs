@@ -93,8 +93,9 @@ impl LotNet {
     ///
     /// ```no_run
     /// use autopark::kernel::LotNet;
-    /// use autopark::model::scenario::Scenario;
-    /// let scenario = Scenario::load(std::path::Path::new("scenarios/paper-lot.toml"))?;
+    /// use autopark::io::scenario_toml;
+    /// let text = std::fs::read_to_string("scenarios/paper-lot.toml")?;
+    /// let scenario = scenario_toml::parse(&text, "scenarios/paper-lot.toml")?;
     /// let lot = LotNet::build(&scenario)?;
     /// let g = lot.net().reachability(&lot.net().initial_marking(), 10_000)?;
     /// assert!(g.is_complete());

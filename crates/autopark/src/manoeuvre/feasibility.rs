@@ -129,7 +129,7 @@ id = "S1"
 kind = "parallel"
 center = [9.75, 1.25]
 "#;
-        let sc = Scenario::from_toml(text, "inline.toml").unwrap();
+        let sc = crate::io::scenario_toml::parse(text, "inline.toml").unwrap();
         let r = &eq7(&sc)[0];
         // sqrt(4.825^2 + 1.82^2) sin(45 deg + atan(1.82/4.825)) = 5.156840 * 0.911170 = 4.698725.
         assert!((r.first_rhs_m - 4.698725).abs() < 1e-6, "{}", r.first_rhs_m);

@@ -4,5 +4,6 @@
 pub mod angle;
 pub mod path;
 pub mod scenario;
+pub mod settings;
 pub mod space;
 pub mod vehicle;

@@ -800,7 +800,7 @@ mod tests {
 
     fn lot() -> Scenario {
         let text = include_str!("../../../../scenarios/paper-lot.toml");
-        Scenario::from_toml(text, "paper-lot.toml").expect("shipped scenario")
+        crate::io::scenario_toml::parse(text, "paper-lot.toml").expect("shipped scenario")
     }
 
     #[test]
