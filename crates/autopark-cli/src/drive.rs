@@ -13,7 +13,6 @@ use crate::plot::{bounds, draw_lot, init_font, size_for};
 use anyhow::{bail, Context, Result};
 use autopark::collision::Margins;
 use autopark::control::{seek_goal, DriveOptions, Run, StepRecord, TwoStageController};
-use autopark::geometry::OrientedRect;
 use autopark::model::path::Gear;
 use autopark::model::scenario::Scenario;
 use autopark::model::vehicle::{Pose, Vehicle};
@@ -434,10 +433,7 @@ pub fn contact_steps(setup: &Setup, run: &Run) -> usize {
         .iter()
         .filter(|s| {
             world
-                .slack(
-                    &OrientedRect::footprint(&setup.vehicle, s.pose),
-                    &Margins::ZERO,
-                )
+                .slack(&setup.vehicle.footprint(s.pose), &Margins::ZERO)
                 .distance_m
                 <= 0.0
         })

@@ -21,7 +21,6 @@
 
 use autopark::collision::swept::CONTACT_TOLERANCE_M;
 use autopark::collision::{Margins, World};
-use autopark::geometry::OrientedRect;
 use autopark::model::scenario::Scenario;
 use autopark::model::vehicle::{Pose, Vehicle};
 use autopark::planning::hybrid_astar::{plan, HybridOptions};
@@ -44,10 +43,7 @@ impl Handle {
     }
     fn slack(&self, pose: Pose) -> f64 {
         self.world
-            .slack(
-                &OrientedRect::footprint(self.vehicle(), pose),
-                self.margins(),
-            )
+            .slack(&self.vehicle().footprint(pose), self.margins())
             .slack_m
     }
 }

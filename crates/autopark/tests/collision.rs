@@ -1,7 +1,7 @@
 //! Whole-footprint collision: what the paper's corner test misses, and the swept check.
 
 use autopark::collision::{Margins, Obstacle, ObstacleId, ObstacleKind, ValidityChecker, World};
-use autopark::geometry::{rect_intersects_polygon, OrientedRect, Polygon};
+use autopark::geometry::{rect_intersects_polygon, Polygon};
 use autopark::model::path::{Gear, Path, Segment};
 use autopark::model::vehicle::{Pose, Vehicle};
 use glam::DVec2;
@@ -17,7 +17,7 @@ fn side_crossing_an_obstacle_corner_is_a_collision_with_all_corners_outside() {
         corners.iter().all(|c| !post.contains(*c)),
         "no corner is inside the post"
     );
-    let rect = OrientedRect::footprint(&car, pose);
+    let rect = car.footprint(pose);
     assert!(rect_intersects_polygon(&rect, &post));
 }
 
@@ -100,7 +100,7 @@ fn box_boundary_fast_path_equals_the_general_ring_distance() {
     for i in 0..400 {
         let t = i as f64;
         let pose = Pose::new(-6.0 + (t * 0.37) % 33.0, -4.0 + (t * 0.61) % 15.0, t * 0.3);
-        let rect = OrientedRect::footprint(&car, pose);
+        let rect = car.footprint(pose);
         let (a, b) = (
             fast.slack(&rect, &Margins::default()),
             general.slack(&rect, &Margins::default()),

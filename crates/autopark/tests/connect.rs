@@ -232,7 +232,7 @@ fn starts_anywhere_with_any_heading_park_without_contact() {
             rng.random_range(0.5..10.5),
             rng.random_range(-std::f64::consts::PI..std::f64::consts::PI),
         );
-        let fp = autopark::geometry::OrientedRect::footprint(&sc.vehicle, sc.start);
+        let fp = sc.vehicle.footprint(sc.start);
         if !sc.world().is_clear(&fp, &sc.margins) {
             continue;
         }
@@ -266,7 +266,7 @@ fn only_a_start_inside_the_margins_gets_smaller_ones() {
     assert!(wide.iter().all(|(_, _, m)| m.is_none()));
     // S4's goal moved toward the kerb until the footprint is 0.2 m from it.
     let goal = sc.space("S4").unwrap().goal_pose(&sc.vehicle);
-    let fp = autopark::geometry::OrientedRect::footprint(&sc.vehicle, goal);
+    let fp = sc.vehicle.footprint(goal);
     let to_kerb = world
         .slack(&fp, &autopark::collision::Margins::ZERO)
         .distance_m;

@@ -8,7 +8,7 @@
 use autopark::collision::Margins;
 use autopark::collision::{Obstacle, ObstacleId, ObstacleKind, World};
 use autopark::control::TwoStageController;
-use autopark::geometry::{OrientedRect, Polygon};
+use autopark::geometry::Polygon;
 use autopark::io::run_record::{Outcome, RunRecord};
 use autopark::kernel::routes::KernelRoutes;
 use autopark::manoeuvre::cache::{space_caches, SpaceCache};
@@ -192,7 +192,7 @@ fn target_taken_during_the_final_reverse_stops_without_contact() {
     // The last step of that manoeuvre at which the car is still clear of the space:
     // another car can take the space only while ours is not in it.
     let clear = |s: &&&autopark::io::run_record::SimStep| -> bool {
-        let fp = OrientedRect::footprint(&base.vehicle, Pose::new(s.x, s.y, s.theta));
+        let fp = base.vehicle.footprint(Pose::new(s.x, s.y, s.theta));
         outline.slack(&fp, &Margins::ZERO).distance_m > 0.05
     };
     let at = rev

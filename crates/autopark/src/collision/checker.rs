@@ -6,10 +6,11 @@
 //! that planner or check then uses the same ones: callers no longer pick margins per call.
 
 use super::swept::{sweep_segment, Contact, CONTACT_TOLERANCE_M};
-use super::world::{Margins, Slack, World};
-use crate::geometry::OrientedRect;
+use super::world::Slack;
 use crate::model::path::{Path, Segment};
+use crate::model::scenario::Scenario;
 use crate::model::vehicle::{Pose, Vehicle};
+use crate::model::world::{Margins, World};
 
 /// A vehicle's footprint in a world, with margins by obstacle kind.
 #[derive(Debug, Clone, Copy)]
@@ -57,7 +58,7 @@ impl<'a> ValidityChecker<'a> {
     /// Clearance of the footprint at `pose`: over the margins, plain, and to what.
     pub fn slack(&self, pose: Pose) -> Slack {
         self.world
-            .slack(&OrientedRect::footprint(&self.vehicle, pose), &self.margins)
+            .slack(&self.vehicle.footprint(pose), &self.margins)
     }
 
     /// Whether the footprint at `pose` keeps every margin (by more than the contact
@@ -101,5 +102,13 @@ impl<'a> ValidityChecker<'a> {
         obstacle
             .and_then(|k| self.world.obstacles.get(k))
             .map_or("the drivable boundary".to_string(), |o| o.id.to_string())
+    }
+}
+
+impl Scenario {
+    /// The validity checker of this scenario's car in `world`, with the scenario's
+    /// margins.
+    pub fn checker<'w>(&self, world: &'w World) -> ValidityChecker<'w> {
+        ValidityChecker::new(&self.vehicle, world, self.margins)
     }
 }

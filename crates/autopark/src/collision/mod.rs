@@ -5,6 +5,7 @@ pub mod checker;
 pub mod swept;
 pub mod world;
 
+pub use crate::model::world::{Margins, Obstacle, ObstacleId, ObstacleKind, World};
 pub use checker::ValidityChecker;
 pub use swept::Contact;
-pub use world::{Margins, Obstacle, ObstacleId, ObstacleKind, Slack, World};
+pub use world::Slack;

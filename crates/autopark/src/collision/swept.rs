@@ -7,11 +7,9 @@
 //! steps are long; near them they shrink, down to a tolerance under which we report a
 //! contact. No contact can fall between tests, whatever the path's own sampling.
 
-use super::World;
-use crate::collision::world::Margins;
-use crate::geometry::OrientedRect;
 use crate::model::path::Segment;
 use crate::model::vehicle::{Pose, Vehicle};
+use crate::model::world::{Margins, World};
 use serde::{Deserialize, Serialize};
 
 /// Clearance below which a pose counts as touching the margin, metres.
@@ -53,7 +51,7 @@ pub(crate) fn sweep_segment(
     let mut pose = first.pose;
     let mut s_here = first.s;
     loop {
-        let sl = world.slack(&OrientedRect::footprint(vehicle, pose), margins);
+        let sl = world.slack(&vehicle.footprint(pose), margins);
         min_slack = min_slack.min(sl.slack_m);
         if sl.slack_m < CONTACT_TOLERANCE_M {
             return Err(Contact {

@@ -1,30 +1,7 @@
 //! Distances: point to segment, segment to segment, rectangle to polygon.
 
+use super::segment::segment_distance;
 use super::{rect_intersects_polygon, OrientedRect, Polygon};
-use glam::DVec2;
-
-/// Distance from `p` to the segment `ab`.
-pub fn point_segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
-    let ab = b - a;
-    let len2 = ab.length_squared();
-    let t = if len2 > 0.0 {
-        ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (a + ab * t - p).length()
-}
-
-/// Distance between the closed segments `ab` and `cd` (zero when they cross).
-pub fn segment_distance(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> f64 {
-    if super::intersect::segments_intersect(a, b, c, d) {
-        return 0.0;
-    }
-    point_segment_distance(a, c, d)
-        .min(point_segment_distance(b, c, d))
-        .min(point_segment_distance(c, a, b))
-        .min(point_segment_distance(d, a, b))
-}
 
 /// Euclidean distance between the rectangle and the polygon: zero when they overlap.
 /// This is the clearance that a margin (the paper's eps_safe) is compared with, so a

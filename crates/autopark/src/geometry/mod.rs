@@ -11,8 +11,10 @@ pub mod intersect;
 pub mod polygon;
 pub mod rect;
 pub mod sat;
+pub mod segment;
 
-pub use distance::{rect_polygon_distance, segment_distance};
+pub use distance::rect_polygon_distance;
 pub use intersect::rect_intersects_polygon;
 pub use polygon::Polygon;
 pub use rect::OrientedRect;
+pub use segment::segment_distance;

@@ -145,7 +145,7 @@ impl Polygon {
     pub fn contains(&self, p: DVec2) -> bool {
         let mut inside = false;
         for (a, b) in self.edges() {
-            if crate::geometry::distance::point_segment_distance(p, a, b) <= 1e-12 {
+            if super::segment::point_segment_distance(p, a, b) <= 1e-12 {
                 return true;
             }
             if (a.y > p.y) != (b.y > p.y) {

@@ -1,6 +1,5 @@
 //! Oriented rectangles: the car's footprint.
 
-use crate::model::vehicle::{Pose, Vehicle};
 use glam::DVec2;
 
 /// A rectangle with centre, half extents along its own axes and a rotation.
@@ -39,31 +38,5 @@ impl OrientedRect {
         let d = p - self.center;
         d.dot(self.axis_u).abs() <= self.half.x + 1e-12
             && d.dot(self.axis_v()).abs() <= self.half.y + 1e-12
-    }
-    /// The car's footprint at a rear-axle pose.
-    pub fn footprint(vehicle: &Vehicle, pose: Pose) -> OrientedRect {
-        let u = pose.heading();
-        let ahead = vehicle.wheelbase + vehicle.front_overhang;
-        let offset = 0.5 * (ahead - vehicle.rear_overhang);
-        OrientedRect {
-            center: pose.position() + u * offset,
-            half: DVec2::new(0.5 * (ahead + vehicle.rear_overhang), 0.5 * vehicle.width),
-            axis_u: u,
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn footprint_corners_equal_vehicle_corners() {
-        let car = Vehicle::camry();
-        let pose = Pose::new(1.0, 2.0, -0.8);
-        let r = OrientedRect::footprint(&car, pose);
-        for (a, b) in r.corners().iter().zip(car.corners(pose)) {
-            assert!((*a - b).length() < 1e-12);
-        }
     }
 }

@@ -183,7 +183,7 @@ fn count(tok: &Token, what: String, max: usize, min: usize) -> Result<usize, Tpc
 /// Parses a case from its text; `name` is used in errors and reports.
 ///
 /// ```
-/// use autopark::sim::tpcap::{parse, TpcapErrorKind};
+/// use autopark::io::tpcap_csv::{parse, TpcapErrorKind};
 /// let text = "0,0,0, 5,1,0.1, 1, 4, 10,10, 11,10, 11,11, 10,11\r\n";
 /// let case = parse("tiny.csv", text).unwrap();
 /// assert_eq!(case.obstacles.len(), 1);

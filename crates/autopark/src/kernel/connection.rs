@@ -41,6 +41,19 @@ impl Connection {
 
     /// The transition's id: `connect_k`.
     pub fn transition_id(&self) -> String {
-        format!("connect_{}", super::lot_net::sanitise(&self.space))
+        format!("connect_{}", sanitise(&self.space))
     }
+}
+
+/// A space id made safe for a node id (letters, digits, `_`, `-`, `.`).
+pub(crate) fn sanitise(id: &str) -> String {
+    id.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' || c == '-' || c == '.' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
 }

@@ -9,7 +9,7 @@
 //! transitions.
 
 use super::aisle::{AisleError, AisleGrid};
-use super::connection::{ConnectEnd, Connection};
+use super::connection::{sanitise, ConnectEnd, Connection};
 use super::lot_geometry::{LotGeometry, LotMove, MoveKind, Node, Shape};
 use crate::model::scenario::Scenario;
 use crate::model::vehicle::Pose;
@@ -72,19 +72,6 @@ pub struct LotNet {
     /// The `Off` place, in a net built by [`with_connections`](LotNet::with_connections)
     /// for a car off the aisle.
     off: Option<PlaceId>,
-}
-
-/// A space id made safe for a node id (letters, digits, `_`, `-`, `.`).
-pub(crate) fn sanitise(id: &str) -> String {
-    id.chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '_' || c == '-' || c == '.' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect()
 }
 
 impl LotNet {

@@ -7,7 +7,6 @@
 //! the manoeuvre parks the car. Region 1 is the space's ready-for-parking region.
 
 use crate::collision::{Margins, ObstacleId, ValidityChecker, World};
-use crate::geometry::OrientedRect;
 use crate::manoeuvre::arcs::{ArcsFailure, ArcsPlanner};
 use crate::manoeuvre::quintic::Quintic;
 use crate::model::path::Path;
@@ -253,7 +252,7 @@ impl<'a> Manoeuvre<'a> {
     /// Region 4: the car's centre line (rear bumper to front bumper) is closer than W/2 to
     /// an obstacle or the boundary.
     fn too_close(&self, start: Pose) -> bool {
-        let mut line = OrientedRect::footprint(&self.vehicle, start);
+        let mut line = self.vehicle.footprint(start);
         line.half.y = 0.0;
         self.world.slack(&line, &Margins::ZERO).distance_m < 0.5 * self.vehicle.width
     }

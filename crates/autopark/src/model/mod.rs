@@ -7,3 +7,4 @@ pub mod scenario;
 pub mod settings;
 pub mod space;
 pub mod vehicle;
+pub mod world;

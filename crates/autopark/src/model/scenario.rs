@@ -1,11 +1,11 @@
 //! The checked scenario: a lot, its spaces, the car, the settings and timed events, in SI
 //! units. Files are read by [`crate::io::scenario_toml`], which checks every field once.
 
-use crate::collision::{Margins, Obstacle, ObstacleId, ObstacleKind, ValidityChecker, World};
 use crate::geometry::Polygon;
 use crate::model::settings::{ControllerSettings, PlannerSettings};
 use crate::model::space::Space;
 use crate::model::vehicle::{Pose, Vehicle};
+use crate::model::world::{Margins, Obstacle, ObstacleId, ObstacleKind, World};
 use serde::{Deserialize, Serialize};
 
 /// Room kept beyond the kerb margin between the parked car and the kerb, metres: what the
@@ -85,12 +85,6 @@ pub struct Scenario {
 }
 
 impl Scenario {
-    /// The validity checker of this scenario's car in `world`, with the scenario's
-    /// margins.
-    pub fn checker<'w>(&self, world: &'w World) -> ValidityChecker<'w> {
-        ValidityChecker::new(&self.vehicle, world, self.margins)
-    }
-
     /// The world: drivable boundary, static obstacles, and a parked car in every occupied
     /// space (the whole space rectangle: we do not know where in it the car stands).
     pub fn world(&self) -> World {

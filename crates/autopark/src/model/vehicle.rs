@@ -5,6 +5,7 @@
 //! For constant `v` and `phi` the rear-axle centre moves on a circle of curvature
 //! `tan(phi) / l` at speed `v cos(phi)`, so one step can be integrated exactly.
 
+use crate::geometry::OrientedRect;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
@@ -175,6 +176,18 @@ impl Vehicle {
         )
     }
 
+    /// The footprint at a rear-axle pose: the rectangle every collision query tests.
+    pub fn footprint(&self, pose: Pose) -> OrientedRect {
+        let u = pose.heading();
+        let ahead = self.wheelbase + self.front_overhang;
+        let offset = 0.5 * (ahead - self.rear_overhang);
+        OrientedRect {
+            center: pose.position() + u * offset,
+            half: DVec2::new(0.5 * (ahead + self.rear_overhang), 0.5 * self.width),
+            axis_u: u,
+        }
+    }
+
     /// The four footprint corners for a rear-axle pose, in the order rear-right, front-right,
     /// front-left, rear-left (counter-clockwise). Rear-right and front-right are the paper's
     /// Eqs. 9 and 10; the left ones follow by symmetry.
@@ -262,6 +275,16 @@ pub fn advance_arc(pose: Pose, ds: f64, dtheta: f64) -> Pose {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn footprint_corners_equal_vehicle_corners() {
+        let car = Vehicle::camry();
+        let pose = Pose::new(1.0, 2.0, -0.8);
+        let r = car.footprint(pose);
+        for (a, b) in r.corners().iter().zip(car.corners(pose)) {
+            assert!((*a - b).length() < 1e-12);
+        }
+    }
+
     use super::*;
     use approx::assert_abs_diff_eq;
 

@@ -14,7 +14,6 @@
 
 use crate::collision::{Margins, Obstacle, ObstacleId, ObstacleKind, World};
 use crate::control::TwoStageController;
-use crate::geometry::OrientedRect;
 use crate::io::run_record::{Outcome, RunRecord};
 use crate::kernel::routes::KernelRoutes;
 use crate::kernel::Kernel;
@@ -287,7 +286,7 @@ pub fn event_for(sc: &Scenario, first: &RunRecord, u: f64) -> Option<(f64, Strin
     };
     let mut eligible = Vec::new();
     for st in first.steps.iter().filter(|st| st.plan == 0) {
-        let fp = OrientedRect::footprint(&sc.vehicle, Pose::new(st.x, st.y, st.theta));
+        let fp = sc.vehicle.footprint(Pose::new(st.x, st.y, st.theta));
         if outline.slack(&fp, &Margins::ZERO).distance_m <= EVENT_CLEARANCE_M {
             break;
         }
@@ -344,7 +343,7 @@ pub fn random_start(
             rng.random_range(y0..y1),
             base.start.theta + rng.random_range(-spread..spread),
         );
-        let fp = OrientedRect::footprint(&base.vehicle, p);
+        let fp = base.vehicle.footprint(p);
         if world.slack(&fp, &Margins::ZERO).distance_m <= START_CLEARANCE_M {
             continue;
         }
@@ -841,10 +840,10 @@ mod tests {
         for _ in 0..200 {
             let p = random_start(&sc, &mut rng, k.as_ref()).expect("the aisle has room");
             assert!(p.theta.abs() <= START_HEADING_SPREAD_DEG.to_radians());
-            let fp = OrientedRect::footprint(&sc.vehicle, p);
+            let fp = sc.vehicle.footprint(p);
             assert!(w.slack(&fp, &Margins::ZERO).distance_m > START_CLEARANCE_M);
             // The footprint's centre between the rows (y 2.5..8.5): inside the aisle.
-            let c = OrientedRect::footprint(&sc.vehicle, p).center;
+            let c = sc.vehicle.footprint(p).center;
             assert!(c.y > 2.5 && c.y < 8.5, "{p:?}");
         }
     }

@@ -9,7 +9,6 @@
 
 use crate::collision::{Margins, ValidityChecker, World};
 use crate::control::{TrackOptions, TwoStageController};
-use crate::geometry::OrientedRect;
 use crate::io::run_record::{
     EventRecord, MarkingRecord, Outcome, PlanRecord, RunRecord, SegmentRecord, SimStep,
     SpaceRecord, VehicleRecord, WorldRecord,
@@ -197,7 +196,7 @@ pub fn simulate_with_caches(
                 match &ev.kind {
                     EventKind::Occupy(id) => {
                         // Nobody can park where our car stands: such an event is refused.
-                        let ours = OrientedRect::footprint(&vehicle, st.pose);
+                        let ours = vehicle.footprint(st.pose);
                         let under_us = sc.space(id).and_then(|s| s.polygon()).is_some_and(|p| {
                             crate::geometry::rect_polygon_distance(&ours, &p) <= 0.0
                         });

@@ -99,7 +99,8 @@ impl TpcapCase {
     /// `vehicle`, grown by `boundary_margin_m`.
     ///
     /// ```
-    /// use autopark::sim::tpcap::{parse, tpcap_vehicle};
+    /// use autopark::io::tpcap_csv::parse;
+    /// use autopark::sim::tpcap::tpcap_vehicle;
     /// let case = parse("far.csv",
     ///     "1e9,1e9,0, 1000000010,1000000002,0, 1, 4, \
     ///      1000000005,999999990, 1000000006,999999990, 1000000006,999999991, 1000000005,999999991").unwrap();

@@ -6,7 +6,7 @@
 use super::options::MAX_GRID_CELLS;
 use super::PlanError;
 use crate::collision::{Margins, World};
-use crate::geometry::distance::point_segment_distance;
+use crate::geometry::segment::point_segment_distance;
 use crate::geometry::Polygon;
 use crate::model::vehicle::{Pose, Vehicle};
 use glam::DVec2;
