@@ -6,12 +6,12 @@ use crate::plot::{bounds, draw_lot, init_font, size_for};
 use anyhow::{bail, Context, Result};
 use autopark::io::run_record::{SegmentRecord, VehicleRecord, WorldRecord};
 use autopark::manoeuvre::cache::space_caches;
+use autopark::model::lot_state::LotState;
 use autopark::model::path::Gear;
 use autopark::model::scenario::Scenario;
 use autopark::planning::optimiser::{GenerationRecord, OptimiserConfig, Plan};
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// Arguments of `autopark plan`.
@@ -114,16 +114,12 @@ pub fn run(args: Args) -> Result<()> {
     let sc = crate::files::scenario(&args.scenario)
         .with_context(|| format!("loading {}", args.scenario.display()))?;
     let cfg = config(&args, &sc)?;
-    let occupied: BTreeMap<String, bool> = sc
-        .spaces
-        .iter()
-        .map(|s| (s.id.clone(), s.occupied))
-        .collect();
+    let lot = LotState::new(&sc);
     let mut source = crate::run::route_source(&sc)?;
     let t0 = std::time::Instant::now();
     let caches = space_caches(&sc);
     let t_caches = t0.elapsed().as_secs_f64() * 1e3;
-    let world = sc.world();
+    let world = lot.world(&sc);
     let t1 = std::time::Instant::now();
     // As the simulator plans: the kernel's routes, with hybrid A* connections where
     // they cannot reach.
@@ -133,7 +129,7 @@ pub fn run(args: Args) -> Result<()> {
         &world,
         &caches,
         sc.start,
-        &occupied,
+        lot.occupancy(),
         &cfg,
     );
     let plan = planned.with_context(|| format!("planning {}", args.scenario.display()))?;
@@ -149,21 +145,8 @@ pub fn run(args: Args) -> Result<()> {
         steer_sum_rad: plan.objectives.steer_sum_rad,
         fitness: plan.fitness,
         segments: SegmentRecord::from_path(&plan.path, 1),
-        vehicle: VehicleRecord {
-            length: sc.vehicle.length,
-            width: sc.vehicle.width,
-            wheelbase: sc.vehicle.wheelbase,
-            front_overhang: sc.vehicle.front_overhang,
-            rear_overhang: sc.vehicle.rear_overhang,
-            phi_max_deg: sc.vehicle.phi_max_rad.to_degrees(),
-        },
-        world: WorldRecord {
-            obstacles: world
-                .obstacles
-                .iter()
-                .map(|o| o.polygon.vertices().iter().map(|v| [v.x, v.y]).collect())
-                .collect(),
-        },
+        vehicle: VehicleRecord::from(&sc.vehicle),
+        world: WorldRecord::from(&world),
     };
     let json = args.out.join("plan.json");
     std::fs::write(&json, serde_json::to_string_pretty(&file)?)

@@ -1,8 +1,12 @@
 //! What `run.json` holds: the records of a run, a plan and its steps. Plain data,
 //! serialised in a stable order; built from the domain's types by the `From` impls here.
 
+use crate::control::StepRecord;
 use crate::model::path::{Gear, Path};
-use crate::planning::optimiser::GenerationRecord;
+use crate::model::space::Space;
+use crate::model::vehicle::Vehicle;
+use crate::model::world::World;
+use crate::planning::optimiser::{GenerationRecord, Plan};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -200,4 +204,80 @@ pub struct SpaceRecord {
     pub occupied: bool,
     /// When it became occupied during the run, s.
     pub occupied_at_s: Option<f64>,
+}
+
+impl From<&Vehicle> for VehicleRecord {
+    fn from(v: &Vehicle) -> Self {
+        VehicleRecord {
+            length: v.length,
+            width: v.width,
+            wheelbase: v.wheelbase,
+            front_overhang: v.front_overhang,
+            rear_overhang: v.rear_overhang,
+            phi_max_deg: v.phi_max_rad.to_degrees(),
+        }
+    }
+}
+
+impl From<&World> for WorldRecord {
+    fn from(w: &World) -> Self {
+        WorldRecord {
+            obstacles: w
+                .obstacles
+                .iter()
+                .map(|o| o.polygon.vertices().iter().map(|v| [v.x, v.y]).collect())
+                .collect(),
+        }
+    }
+}
+
+impl PlanRecord {
+    /// A GA plan made at `t`, its poses thinned to every fourth sample.
+    pub fn from_plan(t: f64, plan: &Plan, plan_ms: f64) -> PlanRecord {
+        PlanRecord {
+            t,
+            space: plan.space.clone(),
+            route: plan.route.clone(),
+            length_m: plan.objectives.length_m,
+            gear_changes: plan.objectives.gear_changes,
+            steer_sum_rad: plan.objectives.steer_sum_rad,
+            fitness: plan.fitness,
+            segments: SegmentRecord::from_path(&plan.path, 4),
+            history: plan.history.clone(),
+            plan_ms,
+        }
+    }
+}
+
+impl SimStep {
+    /// A controller step at run time `t` (the step's own time is from the start of its
+    /// drive), on segment `segment` of plan `plan`.
+    pub fn from_step(st: &StepRecord, t: f64, plan: usize, segment: usize) -> SimStep {
+        SimStep {
+            t,
+            x: st.pose.x,
+            y: st.pose.y,
+            theta: st.pose.theta,
+            phi: st.phi_rad,
+            v: st.v_mps,
+            gear: st.gear,
+            plan,
+            segment,
+            d_e: st.d_e_m,
+            u1: st.u1_rad,
+            u2: st.u2_rad,
+        }
+    }
+}
+
+impl SpaceRecord {
+    /// A space's outline with its occupancy at the end of a run.
+    pub fn new(space: &Space, occupied: bool, occupied_at_s: Option<f64>) -> SpaceRecord {
+        SpaceRecord {
+            id: space.id.clone(),
+            corners: space.corners().iter().map(|c| [c.x, c.y]).collect(),
+            occupied,
+            occupied_at_s,
+        }
+    }
 }

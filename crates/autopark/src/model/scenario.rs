@@ -88,8 +88,14 @@ impl Scenario {
     /// The world: drivable boundary, static obstacles, and a parked car in every occupied
     /// space (the whole space rectangle: we do not know where in it the car stands).
     pub fn world(&self) -> World {
+        self.world_where(|s| s.occupied)
+    }
+
+    /// The world with a parked car in every space for which `occupied` holds (see
+    /// [`crate::model::lot_state::LotState::world`]).
+    pub fn world_where(&self, occupied: impl Fn(&Space) -> bool) -> World {
         let mut obstacles = self.obstacles.clone();
-        for s in self.spaces.iter().filter(|s| s.occupied) {
+        for s in self.spaces.iter().filter(|s| occupied(s)) {
             if let Some(p) = s.polygon() {
                 obstacles.push(Obstacle {
                     id: ObstacleId::ParkedCar(s.id.clone()),

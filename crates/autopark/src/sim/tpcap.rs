@@ -360,20 +360,7 @@ pub fn solve(
             driven += (st.pose.position() - q.position()).length();
         }
         prev = Some(st.pose);
-        steps.push(SimStep {
-            t: st.t,
-            x: st.pose.x,
-            y: st.pose.y,
-            theta: st.pose.theta,
-            phi: st.phi_rad,
-            v: st.v_mps,
-            gear: st.gear,
-            plan: 0,
-            segment,
-            d_e: st.d_e_m,
-            u1: st.u1_rad,
-            u2: st.u2_rad,
-        });
+        steps.push(SimStep::from_step(st, st.t, 0, segment));
     }
     let end = track.final_pose;
     let err_m = (end.position() - local.goal.position()).length();
@@ -417,22 +404,8 @@ pub fn solve(
                 reason
             },
         }],
-        vehicle: VehicleRecord {
-            length: vehicle.length,
-            width: vehicle.width,
-            wheelbase: vehicle.wheelbase,
-            front_overhang: vehicle.front_overhang,
-            rear_overhang: vehicle.rear_overhang,
-            phi_max_deg: vehicle.phi_max_rad.to_degrees(),
-        },
-        world: WorldRecord {
-            obstacles: local
-                .world
-                .obstacles
-                .iter()
-                .map(|o| o.polygon.vertices().iter().map(|v| [v.x, v.y]).collect())
-                .collect(),
-        },
+        vehicle: VehicleRecord::from(vehicle),
+        world: WorldRecord::from(&local.world),
         spaces: vec![SpaceRecord {
             id: "goal".into(),
             corners: vehicle

@@ -1,0 +1,402 @@
+//! The run itself: plan, drive the plan to its end, read the drive back step by step
+//! against the events, and plan again where an event or the safety stop cuts it.
+
+use crate::collision::{Margins, ValidityChecker};
+use crate::control::{track_path, TrackOptions, TrackRun, TwoStageController};
+use crate::io::run_record::{
+    EventRecord, MarkingRecord, Outcome, PlanRecord, RunRecord, SimStep, SpaceRecord,
+    VehicleRecord, WorldRecord,
+};
+use crate::manoeuvre::cache::{space_caches, SpaceCache};
+use crate::model::lot_state::LotState;
+use crate::model::path::Segment;
+use crate::model::scenario::{Event, Scenario};
+use crate::model::vehicle::Pose;
+use crate::planning::optimiser::{OptimiserConfig, Plan};
+use crate::planning::route::RouteSource;
+use crate::sim::faults::{Faults, Noise};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// Simulation settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimOptions {
+    /// Tracking settings.
+    pub track: TrackOptions,
+    /// Longest simulated time, s.
+    pub max_time_s: f64,
+    /// Most re-plans before giving up.
+    pub max_replans: usize,
+    /// Sensor and actuator faults while driving (none by default).
+    pub noise: Noise,
+    /// Seed of the faults' generator.
+    pub noise_seed: u64,
+}
+
+impl SimOptions {
+    /// The scenario's controller settings.
+    pub fn from_scenario(sc: &Scenario) -> Self {
+        // Feed-forward and no end corrections: a drive that ends outside tolerance plans
+        // again from where it stopped.
+        let mut track = TrackOptions::feed_forward();
+        track.drive.dt_secs = sc.controller.dt_s;
+        SimOptions {
+            track,
+            max_time_s: sc.controller.max_time_s,
+            max_replans: 5,
+            noise: Noise::default(),
+            noise_seed: sc.seed,
+        }
+    }
+}
+
+/// Runs a scenario to the end.
+pub fn simulate(
+    scenario: &Scenario,
+    controller: &mut TwoStageController,
+    source: &mut dyn RouteSource,
+    opts: &SimOptions,
+) -> RunRecord {
+    simulate_with_caches(scenario, controller, source, opts, space_caches(scenario))
+}
+
+/// [`simulate`] with the per-space manoeuvre caches given (see [`SpaceCache`]), so that
+/// many runs on one lot can share them. Caches computed with fewer obstacles than the run
+/// meets are still safe: every decoded path is checked against the world as it stands.
+pub fn simulate_with_caches(
+    scenario: &Scenario,
+    controller: &mut TwoStageController,
+    source: &mut dyn RouteSource,
+    opts: &SimOptions,
+    caches: Vec<SpaceCache>,
+) -> RunRecord {
+    let wall = std::time::Instant::now();
+    let mut run = ClosedLoop::new(scenario, source, opts);
+    run.run(controller, &caches);
+    run.record(wall.elapsed().as_secs_f64() * 1e3)
+}
+
+/// How replaying a drive against the events ended.
+enum Replay {
+    /// An event or the safety stop cut the drive: plan again from where the car stands.
+    Cut,
+    /// Cut past the time limit.
+    TimedOut,
+    /// Driven to its end; the drive's last step time.
+    Completed(f64),
+}
+
+/// The state of one run.
+pub(super) struct ClosedLoop<'a> {
+    pub(super) scenario: &'a Scenario,
+    pub(super) source: &'a mut dyn RouteSource,
+    opts: &'a SimOptions,
+    pub(super) lot: LotState,
+    pub(super) pending: Vec<Event>,
+    pub(super) events: Vec<EventRecord>,
+    plans: Vec<PlanRecord>,
+    pub(super) markings: Vec<MarkingRecord>,
+    steps: Vec<SimStep>,
+    pose: Pose,
+    t: f64,
+    collisions: usize,
+    outcome: Outcome,
+    reason: String,
+    pub(super) target: Option<String>,
+    final_err: (f64, f64),
+    faults: Faults,
+}
+
+impl<'a> ClosedLoop<'a> {
+    fn new(scenario: &'a Scenario, source: &'a mut dyn RouteSource, opts: &'a SimOptions) -> Self {
+        let lot = LotState::new(scenario);
+        let markings = vec![MarkingRecord {
+            t: 0.0,
+            tokens: source.marking(scenario, scenario.start, lot.occupancy()),
+        }];
+        ClosedLoop {
+            scenario,
+            source,
+            opts,
+            lot,
+            pending: scenario.events.clone(),
+            events: Vec::new(),
+            plans: Vec::new(),
+            markings,
+            steps: Vec::new(),
+            pose: scenario.start,
+            t: 0.0,
+            collisions: 0,
+            outcome: Outcome::Failed,
+            reason: String::new(),
+            target: None,
+            final_err: (f64::NAN, f64::NAN),
+            faults: Faults::new(opts.noise, opts.noise_seed),
+        }
+    }
+
+    pub(super) fn event(&mut self, t: f64, kind: &str, detail: String) {
+        self.events.push(EventRecord {
+            t,
+            kind: kind.into(),
+            detail,
+        });
+    }
+
+    pub(super) fn marking_at(&self, pose: Pose) -> BTreeMap<String, u32> {
+        self.source
+            .marking(self.scenario, pose, self.lot.occupancy())
+    }
+
+    /// Plans, drives and re-plans until the car parks, gives up or runs out of time.
+    fn run(&mut self, controller: &mut TwoStageController, caches: &[SpaceCache]) {
+        loop {
+            let Some((plan, index)) = self.plan_next(caches) else {
+                return;
+            };
+            let track = match track_path(
+                controller,
+                &self.scenario.vehicle,
+                self.pose,
+                &plan.path,
+                &self.opts.track,
+                &mut self.faults,
+            ) {
+                Ok(r) => r,
+                Err(e) => {
+                    self.reason = format!("controller: {e}");
+                    return;
+                }
+            };
+            match self.replay(&plan, index, &track) {
+                Replay::Cut => continue,
+                Replay::TimedOut => return,
+                Replay::Completed(last_t) => {
+                    if !self.end_drive(&plan, &track, last_t) {
+                        return;
+                    }
+                }
+            }
+        }
+    }
+
+    /// The next plan from where the car stands, recorded; `None` (with the reason) when
+    /// there is none or the re-plans are used up.
+    fn plan_next(&mut self, caches: &[SpaceCache]) -> Option<(Plan, usize)> {
+        if self.plans.len() > self.opts.max_replans {
+            self.reason = format!("gave up after {} re-plans", self.opts.max_replans);
+            return None;
+        }
+        let world = self.lot.world(self.scenario);
+        let t0 = std::time::Instant::now();
+        let mut cfg = OptimiserConfig::from_scenario(self.scenario);
+        cfg.seed = cfg.seed.wrapping_add(self.plans.len() as u64);
+        let (routes, planned) = crate::planning::plan(
+            self.source,
+            self.scenario,
+            &world,
+            caches,
+            self.pose,
+            self.lot.occupancy(),
+            &cfg,
+        );
+        let plan = match planned {
+            Ok(p) => p,
+            Err(e) => {
+                self.reason = if routes.is_empty() {
+                    "no free space reachable".to_string()
+                } else {
+                    e.to_string()
+                };
+                self.event(self.t, "failed", self.reason.clone());
+                return None;
+            }
+        };
+        let plan_ms = t0.elapsed().as_secs_f64() * 1e3;
+        if !self.plans.is_empty() {
+            let detail = format!(
+                "new target {} ({} gear changes, {:.1} m)",
+                plan.space, plan.objectives.gear_changes, plan.objectives.length_m
+            );
+            self.event(self.t, "replan", detail);
+        }
+        self.target = Some(plan.space.clone());
+        let index = self.plans.len();
+        self.plans
+            .push(PlanRecord::from_plan(self.t, &plan, plan_ms));
+        Some((plan, index))
+    }
+
+    /// Reads the drive back step by step: events due by each step, the marking, the
+    /// safety stop, contact. Where an event or the stop cuts the drive, the car stops at
+    /// that step.
+    fn replay(&mut self, plan: &Plan, index: usize, track: &TrackRun) -> Replay {
+        let vehicle = self.scenario.vehicle;
+        let mut last_t = 0.0;
+        let tagged = track
+            .segments
+            .iter()
+            .enumerate()
+            .flat_map(|(k, seg)| seg.steps.iter().map(move |st| (k, st)))
+            .collect::<Vec<_>>();
+        for (i, &(segment, st)) in tagged.iter().enumerate() {
+            let abs_t = self.t + st.t;
+            last_t = st.t;
+            let mut interrupt = self.apply_due_events(abs_t, st.pose, plan);
+            if let Some(last) = self.markings.last() {
+                let now = self.marking_at(st.pose);
+                if now != last.tokens {
+                    self.markings.push(MarkingRecord {
+                        t: abs_t,
+                        tokens: now,
+                    });
+                }
+            }
+            let w = self.lot.world(self.scenario);
+            // Safety stop: if the motion to the next step would touch anything (a car
+            // parked since the plan was made, or the car off its path under faults), the
+            // car stops here, before the contact, and plans again.
+            if interrupt.is_none() {
+                if let Some(&(_, next)) = tagged.get(i + 1) {
+                    let piece = Segment::from_samples(st.gear, [(st.pose, 0.0), (next.pose, 0.0)]);
+                    let guard = ValidityChecker::new(&vehicle, &w, Margins::uniform(1e-3));
+                    if let Err(c) = guard.check_segment(&piece, 0) {
+                        let what = guard.what(c.obstacle);
+                        interrupt = Some(format!("safety stop: the next step would touch {what}"));
+                    }
+                }
+            }
+            if ValidityChecker::contact(&vehicle, &w)
+                .slack(st.pose)
+                .distance_m
+                <= 0.0
+            {
+                self.collisions += 1;
+            }
+            self.steps
+                .push(SimStep::from_step(st, abs_t, index, segment));
+            if let Some(why) = interrupt {
+                self.pose = st.pose;
+                self.t = abs_t;
+                self.event(self.t, "stop", format!("car stops: {why}"));
+                if let Some(last) = self.steps.last_mut() {
+                    last.v = 0.0;
+                }
+                if self.t > self.opts.max_time_s {
+                    self.outcome = Outcome::Timeout;
+                    self.reason = format!("simulated time exceeded {} s", self.opts.max_time_s);
+                    return Replay::TimedOut;
+                }
+                return Replay::Cut;
+            }
+        }
+        Replay::Completed(last_t)
+    }
+
+    /// After a drive to its end: parked, timed out, or (outside the tolerance) planning
+    /// again from where it stopped while re-plans remain. Returns whether to plan again.
+    fn end_drive(&mut self, plan: &Plan, track: &TrackRun, last_t: f64) -> bool {
+        self.t += last_t;
+        self.pose = track.final_pose;
+        self.final_err = (
+            track.final_distance_m,
+            track.final_heading_error_rad.to_degrees(),
+        );
+        if self.t > self.opts.max_time_s {
+            self.outcome = Outcome::Timeout;
+            self.reason = format!("simulated time exceeded {} s", self.opts.max_time_s);
+        } else if track.reached {
+            self.outcome = Outcome::Parked;
+            self.reason.clear();
+            self.event(self.t, "parked", format!("in {}", plan.space));
+        } else {
+            self.reason = format!(
+                "tracking stopped {:.3} m and {:.2} deg from the goal, outside tolerance",
+                track.final_distance_m,
+                track.final_heading_error_rad.to_degrees()
+            );
+            // From where it stopped the car plans again (the kernel connects it to the
+            // goal when no paper move starts there), while re-plans remain.
+            if self.plans.len() <= self.opts.max_replans {
+                let detail = format!("{}: planning again from here", self.reason);
+                self.event(self.t, "stop", detail);
+                self.markings.push(MarkingRecord {
+                    t: self.t,
+                    tokens: self.marking_at(self.pose),
+                });
+                return true;
+            }
+            self.event(self.t, "failed", self.reason.clone());
+        }
+        let mut tokens = self.marking_at(self.pose);
+        if self.outcome == Outcome::Parked {
+            // park_k fired: the car's token and Free_k go, PG_k holds the car.
+            let pg = format!("PG_{}", plan.space);
+            let free = format!("Free_{}", plan.space);
+            for (place, n) in tokens.iter_mut() {
+                if *place == pg {
+                    *n = 1;
+                } else if *place == free
+                    || !(place.starts_with("Free_") || place.starts_with("PG_"))
+                {
+                    *n = 0;
+                }
+            }
+        }
+        self.markings.push(MarkingRecord { t: self.t, tokens });
+        false
+    }
+
+    /// What `run.json` holds.
+    fn record(mut self, wall_ms: f64) -> RunRecord {
+        if self.outcome == Outcome::Parked && self.collisions > 0 {
+            self.outcome = Outcome::Failed;
+            self.reason = format!("{} steps touched an obstacle", self.collisions);
+        }
+        let sc = self.scenario;
+        let world = self.lot.world(sc);
+        let length_m = self
+            .steps
+            .windows(2)
+            .map(|w| (w[1].x - w[0].x).hypot(w[1].y - w[0].y))
+            .fold(0.0, |a, d| a + d);
+        let mut runs = 0;
+        let mut last_gear = None;
+        for s in self.steps.iter().filter(|s| s.v != 0.0) {
+            if last_gear != Some(s.gear) {
+                runs += 1;
+                last_gear = Some(s.gear);
+            }
+        }
+        RunRecord {
+            scenario: sc.name.clone(),
+            outcome: self.outcome,
+            reason: self.reason,
+            space: self.target,
+            replans: self.plans.len().saturating_sub(1),
+            gear_changes: runs,
+            length_m,
+            collisions: self.collisions,
+            final_error_m: self.final_err.0,
+            final_error_deg: self.final_err.1,
+            events: self.events,
+            vehicle: VehicleRecord::from(&sc.vehicle),
+            world: WorldRecord::from(&world),
+            spaces: sc
+                .spaces
+                .iter()
+                .map(|s| {
+                    SpaceRecord::new(
+                        s,
+                        self.lot.is_occupied(&s.id),
+                        self.lot.occupied_at_s(&s.id),
+                    )
+                })
+                .collect(),
+            plans: self.plans,
+            markings: self.markings,
+            steps: self.steps,
+            wall_ms,
+        }
+    }
+}
