@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Behaviour check for restructurings: writes the run.json of every shipped scenario and of
-# the TPCAP cases with one autopark binary, then compares them with the same files from
-# another run, byte for byte once the wall-clock fields (wall_ms, plan_ms, elapsed_ms) are
+# Behaviour check for restructurings: writes the run.json of every shipped scenario, of the
+# demo and of the TPCAP cases (with their solution.csv), and the rows of a small seeded
+# batch, with one autopark binary; then compares them with the same files from another
+# binary, byte for byte once the wall-clock fields (wall_ms, plan_ms, elapsed_ms) are
 # blanked: those are timings, not behaviour.
 #
 #   scripts/compare-runs.sh write BIN DIR         # e.g. a build of the commit before
@@ -43,6 +44,16 @@ case "${1:-}" in
     done
     "$bin" demo --out "$dir/demo" >/dev/null
     normalise "$dir/demo/run.json" > "$dir/demo.json"
+    # A small seeded batch: random starts, occupancy and events exercise the re-plans.
+    "$bin" batch "$here/scenarios/paper-lot.toml" --runs 40 --random-start \
+      --random-occupancy 0.5 --events-rate 0.3 --seed 7 --out "$dir/batch" >/dev/null
+    python3 - "$dir/batch/batch.csv" > "$dir/batch.json" <<'PY'
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+for r in rows:
+    r.pop("plan_ms", None)
+print(json.dumps(rows, indent=1))
+PY
     ;;
   compare)
     a="$2"; b="$3"; bad=0

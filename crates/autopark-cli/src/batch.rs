@@ -4,8 +4,9 @@
 use crate::plot::init_font;
 use anyhow::{bail, Context, Result};
 use autopark::sim::batch::{
-    parse_noise, run_batch, summarise, BatchConfig, BatchRow, BatchSummary, CacheStrategy,
+    run_batch, summarise, BatchConfig, BatchError, BatchRow, BatchSummary, CacheStrategy,
 };
+use autopark::sim::faults::Noise;
 use plotters::prelude::*;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -50,6 +51,46 @@ pub struct Args {
     out: PathBuf,
 }
 
+/// Reads `--noise pose_m=0.05,heading_deg=1,steer_deg=0.5,steer_rate_deg_s=30` (any
+/// subset, any order; angles in degrees as people write them).
+fn parse_noise(text: &str) -> Result<Noise> {
+    let mut n = Noise::default();
+    for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let Some((k, v)) = item.split_once('=') else {
+            bail!("--noise `{item}`: expected key=value");
+        };
+        let (k, v) = (k.trim(), v.trim());
+        let Ok(x) = v.parse::<f64>() else {
+            bail!("--noise {k} = `{v}`: not a number");
+        };
+        if !(x.is_finite() && x >= 0.0) {
+            bail!("--noise {k} = `{v}`: must be finite and >= 0");
+        }
+        match k {
+            "pose_m" => n.pose_m = x,
+            "heading_deg" => n.heading_rad = x.to_radians(),
+            "steer_deg" => n.steer_rad = x.to_radians(),
+            "steer_rate_deg_s" if x > 0.0 => n.steer_rate_limit_rad_s = Some(x.to_radians()),
+            "steer_rate_deg_s" => bail!("--noise steer_rate_deg_s = `{v}`: must be > 0"),
+            _ => bail!(
+                "--noise `{k}`: unknown key (pose_m, heading_deg, steer_deg, steer_rate_deg_s)"
+            ),
+        }
+    }
+    Ok(n)
+}
+
+/// A batch setting out of range, named by the flag that set it.
+fn flag_error(e: BatchError) -> anyhow::Error {
+    let BatchError::Invalid { field, value, rule } = e;
+    let flag = match field.split_once('.') {
+        Some(("noise", _)) => "--noise".to_string(),
+        Some(("cache", _)) => "--cache".to_string(),
+        _ => format!("--{}", field.replace('_', "-")),
+    };
+    anyhow::anyhow!("{flag} ({field}) = {value}: {rule}")
+}
+
 /// `autopark batch`.
 pub fn run(args: Args) -> Result<()> {
     let sc = crate::files::scenario(&args.scenario)
@@ -69,7 +110,7 @@ pub fn run(args: Args) -> Result<()> {
         cache,
         time_limit_s: args.time_limit_s,
     };
-    cfg.validate()?;
+    cfg.validate().map_err(flag_error)?;
     let ctrl = crate::files::controller(args.controller.as_deref(), Some(&sc))?;
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating {}", args.out.display()))?;
@@ -286,7 +327,46 @@ fn histogram(values: &[f64], bins: usize) -> (Vec<f64>, Vec<usize>) {
 
 #[cfg(test)]
 mod tests {
-    use super::histogram;
+    use super::*;
+
+    #[test]
+    fn noise_is_read_in_degrees_and_bad_items_are_named() {
+        let n = parse_noise("pose_m=0.05, heading_deg=2").unwrap();
+        assert_eq!(n.pose_m, 0.05);
+        assert!((n.heading_rad - 2f64.to_radians()).abs() < 1e-15);
+        assert_eq!(n.steer_rad, 0.0);
+        let e = parse_noise("pose_m=-1").unwrap_err().to_string();
+        assert!(e.contains("pose_m") && e.contains("-1"), "{e}");
+        assert!(parse_noise("colour=3")
+            .unwrap_err()
+            .to_string()
+            .contains("colour"));
+        assert!(parse_noise("pose_m=abc")
+            .unwrap_err()
+            .to_string()
+            .contains("abc"));
+        let e = parse_noise("steer_rate_deg_s=0").unwrap_err().to_string();
+        assert!(e.contains("must be > 0"), "{e}");
+    }
+
+    #[test]
+    fn settings_out_of_range_name_their_flag() {
+        let cfg = BatchConfig {
+            runs: 1,
+            seed: 0,
+            noise: Noise::default(),
+            random_start: false,
+            random_occupancy: Some(1.5),
+            events_rate: 0.0,
+            cache: CacheStrategy::AllFree,
+            time_limit_s: None,
+        };
+        let e = flag_error(cfg.validate().unwrap_err()).to_string();
+        assert!(
+            e.starts_with("--random-occupancy") && e.contains("1.5"),
+            "{e}"
+        );
+    }
 
     #[test]
     fn histogram_bins_by_hand() {

@@ -1,5 +1,6 @@
 //! File formats as text: the domain parses strings and readers and never opens a file.
 
+pub mod batch_row;
 pub mod run_record;
 pub mod scenario_toml;
 pub mod tpcap_csv;

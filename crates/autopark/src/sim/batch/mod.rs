@@ -1,0 +1,395 @@
+//! Batch evaluation: many randomised variations of one scenario, run in parallel, and
+//! their statistics.
+//!
+//! A single run says little about reliability; a success rate with its confidence
+//! interval over thousands of varied runs does. Each run's variation (start pose, which
+//! spaces are taken, a space taken while driving, the seed of the planner and of the
+//! faults) is drawn from its own generator seeded by `(batch seed, run index)` only, so
+//! the results do not depend on the number of threads or on the order runs finish in.
+//!
+//! The per-space manoeuvre caches dominate a run's cost (~0.2 s a space), so they are
+//! shared between runs ([`CacheStrategy`]). A cache computed with fewer obstacles than a
+//! run meets stays safe: the optimiser re-checks every decoded path against the world as
+//! it stands, so a shared cache can only cost plans, never contact.
+
+mod cache_store;
+mod summary;
+mod variation;
+
+pub use crate::io::batch_row::BatchRow;
+pub use cache_store::CacheStore;
+pub use summary::{percentile, reason_class, summarise, wilson_95, BatchSummary, Percentiles};
+pub use variation::{
+    apply, event_for, random_start, run_seed, variation, Variation, EVENT_CLEARANCE_M,
+    START_CLEARANCE_M, START_HEADING_SPREAD_DEG,
+};
+
+use crate::control::TwoStageController;
+use crate::io::run_record::{Outcome, RunRecord};
+use crate::kernel::routes::KernelRoutes;
+use crate::kernel::Kernel;
+use crate::model::scenario::Scenario;
+use crate::sim::faults::Noise;
+use crate::sim::{simulate_with_caches, SimOptions};
+use serde::{Deserialize, Serialize};
+
+/// Why a batch cannot start.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BatchError {
+    /// A setting is out of its range.
+    #[error("batch setting `{field}` = {value}: {rule}")]
+    Invalid {
+        /// The [`BatchConfig`] field, dotted (`noise.pose_m`).
+        field: String,
+        /// The value given.
+        value: String,
+        /// The rule it breaks.
+        rule: String,
+    },
+}
+
+fn bad(field: &str, value: impl ToString, rule: &str) -> BatchError {
+    BatchError::Invalid {
+        field: field.to_string(),
+        value: value.to_string(),
+        rule: rule.to_string(),
+    }
+}
+
+/// How runs share the per-space manoeuvre caches.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum CacheStrategy {
+    /// One cache set for the lot with every space free, shared by every run: the fewest
+    /// cache builds, but manoeuvres that a parked neighbour blocks are only found out (and
+    /// discarded) when decoded, so fewer usable ready-for-parking points remain.
+    AllFree,
+    /// Each space's cache keyed by the occupancy of the spaces whose centres lie within
+    /// `radius_m` of its own: at most `2^neighbours` builds a space, each with exactly the
+    /// neighbours a manoeuvre can reach.
+    Neighbours {
+        /// Centre distance below which a space counts as a neighbour, metres.
+        radius_m: f64,
+    },
+}
+
+impl Default for CacheStrategy {
+    fn default() -> Self {
+        // 7 m takes the adjacent spaces of a row of 6.5 m parallel spaces and leaves the
+        // other row, across a 6 m aisle, out.
+        CacheStrategy::Neighbours { radius_m: 7.0 }
+    }
+}
+
+/// What to vary and how many runs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BatchConfig {
+    /// Number of runs.
+    pub runs: usize,
+    /// Batch seed; run `i` draws from `(seed, i)`.
+    pub seed: u64,
+    /// Faults while driving, the same settings for every run (each run its own draws).
+    pub noise: Noise,
+    /// Draw the start pose in the aisle (else the scenario's start).
+    pub random_start: bool,
+    /// Probability that each space is occupied at the start (`None`: the scenario's).
+    pub random_occupancy: Option<f64>,
+    /// Probability (0..=1) that a run gets one occupancy event while driving.
+    pub events_rate: f64,
+    /// How caches are shared.
+    pub cache: CacheStrategy,
+    /// Stop starting runs after this many seconds (`None`: run them all). Runs go in
+    /// chunks of consecutive indices, so the runs done are always `0..k`, the same
+    /// prefix whatever the thread count.
+    #[serde(default)]
+    pub time_limit_s: Option<f64>,
+}
+
+impl BatchConfig {
+    /// Checks the ranges, naming the field and the value that breaks them.
+    pub fn validate(&self) -> Result<(), BatchError> {
+        if self.runs == 0 {
+            return Err(bad("runs", self.runs, "must be at least 1"));
+        }
+        if let Some(p) = self.random_occupancy {
+            if !(0.0..=1.0).contains(&p) {
+                return Err(bad(
+                    "random_occupancy",
+                    p,
+                    "must be a probability in [0, 1]",
+                ));
+            }
+        }
+        if !(0.0..=1.0).contains(&self.events_rate) {
+            return Err(bad(
+                "events_rate",
+                self.events_rate,
+                "must be a probability in [0, 1] (at most one event a run)",
+            ));
+        }
+        if let Some(t) = self.time_limit_s {
+            if !(t.is_finite() && t > 0.0) {
+                return Err(bad("time_limit_s", t, "must be finite and > 0"));
+            }
+        }
+        if let CacheStrategy::Neighbours { radius_m } = self.cache {
+            if !(radius_m.is_finite() && radius_m >= 0.0) {
+                return Err(bad("cache.radius_m", radius_m, "must be finite and >= 0"));
+            }
+        }
+        let n = &self.noise;
+        for (name, v) in [
+            ("noise.pose_m", n.pose_m),
+            ("noise.heading_rad", n.heading_rad),
+            ("noise.steer_rad", n.steer_rad),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(bad(name, v, "must be finite and >= 0"));
+            }
+        }
+        if let Some(r) = n.steer_rate_limit_rad_s {
+            if !(r.is_finite() && r > 0.0) {
+                return Err(bad(
+                    "noise.steer_rate_limit_rad_s",
+                    r,
+                    "must be finite and > 0",
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Runs one variation: builds its kernel and simulates with the shared caches. A run
+/// with an event is driven twice: once without, to learn the first plan's target and
+/// timeline ([`event_for`]), then with the event (the same seed gives the same first
+/// plan and the same drive up to the event).
+pub fn run_one(
+    base: &Scenario,
+    cfg: &BatchConfig,
+    index: u64,
+    controller: &TwoStageController,
+    store: &CacheStore,
+    kernel: Option<&Kernel>,
+) -> BatchRow {
+    let v = variation(base, cfg, index, kernel);
+    let sc = apply(base, &v, None);
+    let first = match simulate_variation(&sc, &v, cfg, controller, store) {
+        Ok(r) => r,
+        Err(row) => return *row,
+    };
+    let event = v.event_u.and_then(|u| event_for(&sc, &first, u));
+    let record = match &event {
+        None => first,
+        Some(e) => {
+            let with = apply(base, &v, Some(e));
+            match simulate_variation(&with, &v, cfg, controller, store) {
+                Ok(r) => r,
+                Err(row) => return *row,
+            }
+        }
+    };
+    BatchRow::from_record(v.seed, &record)
+}
+
+fn simulate_variation(
+    sc: &Scenario,
+    v: &Variation,
+    cfg: &BatchConfig,
+    controller: &TwoStageController,
+    store: &CacheStore,
+) -> Result<RunRecord, Box<BatchRow>> {
+    let mut opts = SimOptions::from_scenario(sc);
+    opts.noise = cfg.noise;
+    opts.noise_seed = v.seed;
+    let mut ctrl = controller.clone();
+    match KernelRoutes::new(sc) {
+        Ok(mut source) => Ok(simulate_with_caches(
+            sc,
+            &mut ctrl,
+            &mut source,
+            &opts,
+            store.caches_for(sc),
+        )),
+        Err(e) => Err(Box::new(BatchRow {
+            seed: v.seed,
+            outcome: Outcome::Failed,
+            reason: format!("kernel: {e}"),
+            space: String::new(),
+            replans: 0,
+            gear_changes: 0,
+            length_m: 0.0,
+            collisions: 0,
+            final_error_m: f64::NAN,
+            final_error_deg: f64::NAN,
+            plan_ms: 0.0,
+        })),
+    }
+}
+
+/// Runs the batch in parallel (rayon); `on_done` is called once a run finishes (for a
+/// progress bar). Rows come back in run order: all `cfg.runs` of them, or under a time
+/// limit the first `k`.
+pub fn run_batch(
+    base: &Scenario,
+    cfg: &BatchConfig,
+    controller: &TwoStageController,
+    on_done: &(dyn Fn() + Sync),
+) -> Result<(Vec<BatchRow>, CacheStore), BatchError> {
+    use rayon::prelude::*;
+    cfg.validate()?;
+    let wall = std::time::Instant::now();
+    let store = CacheStore::new(base, cfg.cache);
+    let kernel = Kernel::new(base).ok();
+    let chunk = 64 * rayon::current_num_threads().max(1);
+    let mut rows = Vec::with_capacity(cfg.runs);
+    let mut next = 0usize;
+    while next < cfg.runs {
+        if cfg
+            .time_limit_s
+            .is_some_and(|t| wall.elapsed().as_secs_f64() >= t)
+        {
+            break;
+        }
+        let end = (next + chunk).min(cfg.runs);
+        let done: Vec<BatchRow> = (next as u64..end as u64)
+            .into_par_iter()
+            .map(|i| {
+                let r = run_one(base, cfg, i, controller, &store, kernel.as_ref());
+                on_done();
+                r
+            })
+            .collect();
+        rows.extend(done);
+        next = end;
+    }
+    Ok((rows, store))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::collision::Margins;
+    use rand::rngs::ChaCha8Rng;
+    use rand::SeedableRng;
+
+    fn lot() -> Scenario {
+        let text = include_str!("../../../../../scenarios/paper-lot.toml");
+        crate::io::scenario_toml::parse(text, "paper-lot.toml").expect("shipped scenario")
+    }
+
+    #[test]
+    fn run_seeds_differ_and_repeat() {
+        assert_eq!(run_seed(1, 2), run_seed(1, 2));
+        let seeds: std::collections::BTreeSet<u64> = (0..1000).map(|i| run_seed(42, i)).collect();
+        assert_eq!(seeds.len(), 1000);
+    }
+
+    #[test]
+    fn variations_depend_only_on_seed_and_index() {
+        let sc = lot();
+        let cfg = BatchConfig {
+            runs: 10,
+            seed: 3,
+            noise: Noise::default(),
+            random_start: true,
+            random_occupancy: Some(0.5),
+            events_rate: 1.0,
+            cache: CacheStrategy::default(),
+            time_limit_s: None,
+        };
+        let k = Kernel::new(&sc).ok();
+        let a = variation(&sc, &cfg, 7, k.as_ref());
+        let b = variation(&sc, &cfg, 7, k.as_ref());
+        assert_eq!(a, b);
+        assert_ne!(a, variation(&sc, &cfg, 8, k.as_ref()));
+        // events_rate 1: every run draws an event position.
+        assert!((0..20).all(|i| variation(&sc, &cfg, i, k.as_ref()).event_u.is_some()));
+    }
+
+    #[test]
+    fn random_starts_are_clear_and_along_the_aisle() {
+        let sc = lot();
+        let k = Kernel::new(&sc).ok();
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let w = sc.world();
+        for _ in 0..200 {
+            let p = random_start(&sc, &mut rng, k.as_ref()).expect("the aisle has room");
+            assert!(p.theta.abs() <= START_HEADING_SPREAD_DEG.to_radians());
+            let fp = sc.vehicle.footprint(p);
+            assert!(w.slack(&fp, &Margins::ZERO).distance_m > START_CLEARANCE_M);
+            // The footprint's centre between the rows (y 2.5..8.5): inside the aisle.
+            let c = sc.vehicle.footprint(p).center;
+            assert!(c.y > 2.5 && c.y < 8.5, "{p:?}");
+        }
+    }
+
+    #[test]
+    fn neighbours_are_the_adjacent_spaces_of_a_row() {
+        let sc = lot();
+        let store = CacheStore::new(&sc, CacheStrategy::default());
+        // S1 (index 0) has S2; S2 has S1 and S3; S5 (index 4) has S6.
+        assert_eq!(store.neighbours[0], vec![1]);
+        assert_eq!(store.neighbours[1], vec![0, 2]);
+        assert_eq!(store.neighbours[4], vec![5]);
+    }
+
+    #[test]
+    fn bad_arguments_name_themselves() {
+        let mut cfg = BatchConfig {
+            runs: 1,
+            seed: 0,
+            noise: Noise::default(),
+            random_start: false,
+            random_occupancy: Some(1.5),
+            events_rate: 0.0,
+            cache: CacheStrategy::AllFree,
+            time_limit_s: None,
+        };
+        let e = cfg.validate().unwrap_err().to_string();
+        assert!(e.contains("random_occupancy") && e.contains("1.5"), "{e}");
+        cfg.random_occupancy = None;
+        cfg.events_rate = f64::NAN;
+        let e = cfg.validate().unwrap_err().to_string();
+        assert!(e.contains("events_rate") && e.contains("NaN"), "{e}");
+    }
+
+    #[test]
+    fn summary_counts_by_hand() {
+        let row = |outcome, reason: &str, len, coll| BatchRow {
+            seed: 0,
+            outcome,
+            reason: reason.into(),
+            space: "S2".into(),
+            replans: 0,
+            gear_changes: 3,
+            length_m: len,
+            collisions: coll,
+            final_error_m: 0.01,
+            final_error_deg: 0.1,
+            plan_ms: 10.0,
+        };
+        let rows = vec![
+            row(Outcome::Parked, "", 20.0, 0),
+            row(Outcome::Parked, "", 30.0, 0),
+            row(Outcome::Failed, "tracking stopped 0.5 m", 5.0, 0),
+            row(Outcome::Failed, "tracking stopped 0.7 m", 6.0, 0),
+            row(Outcome::Timeout, "simulated time exceeded 60 s", 9.0, 2),
+        ];
+        let s = summarise(&rows, 2.0, 4);
+        assert_eq!(
+            (s.runs, s.parked, s.collisions, s.runs_with_collisions),
+            (5, 2, 2, 1)
+        );
+        assert_eq!(s.success_rate, 0.4);
+        assert_eq!(s.failure_reasons.get("tracking stopped # m"), Some(&2));
+        assert_eq!(
+            s.failure_reasons
+                .get("timeout: simulated time exceeded # s"),
+            Some(&1)
+        );
+        // Parked lengths 20 and 30: p50 = 25, p5 = 20 + 0.05 * 10.
+        assert_eq!(s.length_m.p50, 25.0);
+        assert!((s.length_m.p5 - 20.5).abs() < 1e-12);
+        assert_eq!(s.runs_per_s, 2.5);
+    }
+}
