@@ -15,6 +15,7 @@ use crate::model::angle::wrap_pi;
 use crate::model::path::{Gear, Segment};
 use crate::model::scenario::Scenario;
 use crate::model::settings::Family;
+use crate::model::space::Space;
 use crate::model::vehicle::Pose;
 use glam::DVec2;
 use rayon::prelude::*;
@@ -268,7 +269,6 @@ impl LotGeometry {
     pub fn compute_with(scenario: &Scenario, family: Family) -> Result<LotGeometry, AisleError> {
         let world = scenario.world();
         let grid = AisleGrid::new(scenario, &world)?;
-        let kappa_max = scenario.vehicle.kappa_max();
         let m = &scenario.margins;
         let pad = scenario.vehicle.max_reach_from_rear_axle()
             + m.wall_m
@@ -277,17 +277,66 @@ impl LotGeometry {
                 .max(m.other_m)
                 .max(0.0)
             + 0.5;
+        let ctx = Context {
+            scenario,
+            world: &world,
+            grid: &grid,
+            pad,
+        };
+        let moves = ctx.cell_moves();
+        let candidates = ctx.approach_candidates();
+        let per_space: Vec<(SpaceGeometry, Vec<LotMove>, LotMove)> = scenario
+            .spaces
+            .par_iter()
+            .enumerate()
+            .map(|(k, space)| ctx.space_geometry(&candidates, family, k, space))
+            .collect();
 
-        let moves: Vec<LotMove> = grid
-            .cells
+        let mut spaces = Vec::with_capacity(per_space.len());
+        let mut approaches = Vec::new();
+        let mut parks = Vec::with_capacity(per_space.len());
+        for (info, a, p) in per_space {
+            spaces.push(info);
+            approaches.extend(a);
+            parks.push(p);
+        }
+        Ok(LotGeometry {
+            grid,
+            spaces,
+            moves,
+            approaches,
+            parks,
+            family,
+        })
+    }
+}
+
+/// What every part of the geometry's computation reads.
+struct Context<'a> {
+    scenario: &'a Scenario,
+    world: &'a World,
+    grid: &'a AisleGrid,
+    /// How far around a move's rear-axle box obstacles can matter, metres.
+    pad: f64,
+}
+
+/// Approach candidates per cell: for every (kind, fraction), the end pose and shape when
+/// the end is in the aisle, the shape within kappa_max and the sweep clear.
+type Candidates = Vec<Vec<Option<(Pose, Shape)>>>;
+
+impl Context<'_> {
+    /// The moves between neighbouring aisle cells whose sweep is clear.
+    fn cell_moves(&self) -> Vec<LotMove> {
+        let (scenario, world, grid, pad) = (self.scenario, self.world, self.grid, self.pad);
+        let kappa_max = scenario.vehicle.kappa_max();
+        grid.cells
             .par_iter()
             .enumerate()
             .flat_map_iter(|(i, cell)| {
-                let grid = &grid;
                 // Every move from this cell stays within a column and a row of it.
                 let reach = DVec2::new(grid.col_length_m, grid.row_width_m);
                 let (lo, hi) = world_box(&cell.pose, -reach, reach);
-                let local_world = crop(&world, lo, hi, pad);
+                let local_world = crop(world, lo, hi, pad);
                 ManoeuvreKind::ALL.into_iter().filter_map(move |kind| {
                     let (dr, dc) = kind.delta();
                     let row = u8::try_from(i16::from(cell.row) + i16::from(dr)).ok()?;
@@ -310,13 +359,15 @@ impl LotGeometry {
                     sweep_clear(scenario, &local_world, &mv).then_some(mv)
                 })
             })
-            .collect();
+            .collect()
+    }
 
-        // Every approach candidate (cell, kind, fraction): its end pose and shape if the
-        // end is in the aisle, the shape within kappa_max and the sweep clear. The
-        // sweep does not depend on the space, so it is computed once, not per space.
-        let candidates: Vec<Vec<Option<(Pose, Shape)>>> = grid
-            .cells
+    /// Every approach candidate (cell, kind, fraction). The sweep does not depend on the
+    /// space, so it is computed once, not per space.
+    fn approach_candidates(&self) -> Candidates {
+        let (scenario, world, grid, pad) = (self.scenario, self.world, self.grid, self.pad);
+        let kappa_max = scenario.vehicle.kappa_max();
+        grid.cells
             .par_iter()
             .map(|cell| {
                 let reach = DVec2::new(
@@ -324,11 +375,11 @@ impl LotGeometry {
                     grid.row_width_m,
                 );
                 let (lo, hi) = world_box(&cell.pose, -reach, reach);
-                let local_world = crop(&world, lo, hi, pad);
+                let local_world = crop(world, lo, hi, pad);
                 let mut out = Vec::with_capacity(6 * STRAIGHT_FRACTIONS.len());
                 for kind in ManoeuvreKind::ALL {
                     for f in fractions_of(kind) {
-                        let end = step_pose(&grid, cell.pose, kind, f);
+                        let end = step_pose(grid, cell.pose, kind, f);
                         // Ready-for-parking regions are in the aisle: an approach
                         // does not end over the row of spaces.
                         let found = if grid.holds(end) {
@@ -352,140 +403,141 @@ impl LotGeometry {
                 }
                 out
             })
-            .collect();
-
-        let window = Grid::default();
-        let per_space: Vec<(SpaceGeometry, Vec<LotMove>, LotMove)> = scenario
-            .spaces
-            .par_iter()
-            .enumerate()
-            .map(|(k, space)| {
-                let goal = space.goal_pose(&scenario.vehicle);
-                let park = LotMove {
-                    kind: MoveKind::Park,
-                    gear: Gear::Reverse,
-                    from: Node::Ready(k),
-                    to: Node::Parked(k),
-                    start: goal,
-                    end: goal,
-                    shape: Shape::Park,
-                };
-                let mut info = SpaceGeometry {
-                    id: space.id.clone(),
-                    occupied: space.occupied,
-                    goal,
-                    skipped: None,
-                };
-                let approach = space.approach_heading_world(&scenario.vehicle);
-                if wrap_pi(approach - grid.frame.theta).abs() > 1e-6 {
-                    info.skipped = Some(format!(
-                        "space's approach heading {:.1} deg is not the aisle's {:.1} deg: the car in the aisle cannot start its manoeuvre",
-                        approach.to_degrees(),
-                        grid.frame.theta.to_degrees()
-                    ));
-                    return (info, Vec::new(), park);
-                }
-                if space.occupied {
-                    // The kernel only ever takes spaces (a Free token never comes
-                    // back), so RFP_k of a space taken at build time could only be
-                    // a dead end: its approaches are not computed.
-                    info.skipped = Some(
-                        "occupied when the net was built: no approach computed".to_string(),
-                    );
-                    return (info, Vec::new(), park);
-                }
-                // Rear-axle positions of the checked paths: approach ends in the
-                // window, their starts up to 1.5 columns and a row away, and the
-                // parking manoeuvre from the end down into the space.
-                let (lo, hi) = design_box(
-                    space,
-                    &scenario.vehicle,
-                    DVec2::new(
-                        window.x_min - 1.5 * grid.col_length_m - space.length_m,
-                        -space.width_m - 1.0,
-                    ),
-                    DVec2::new(
-                        window.x_max + 1.5 * grid.col_length_m,
-                        window.y_max + grid.row_width_m,
-                    ),
-                );
-                let space_world = crop(&world_for_space(scenario, space), lo, hi, pad);
-                let mut region1: HashMap<(i64, i64), bool> = HashMap::new();
-                // Built on first use: its in-space moves cost about 0.3 ms.
-                let mut manoeuvre: Option<Manoeuvre> = None;
-                let mut approaches = Vec::new();
-                for (i, cell) in grid.cells.iter().enumerate() {
-                    let Some(cands) = candidates.get(i) else {
-                        continue;
-                    };
-                    let mut slot = 0usize;
-                    for kind in ManoeuvreKind::ALL {
-                        let fractions = fractions_of(kind);
-                        let first = slot;
-                        slot += fractions.len();
-                        for c in first..slot {
-                            let Some(&Some((end, shape))) = cands.get(c) else {
-                                continue;
-                            };
-                            let local = space.world_to_local(&scenario.vehicle, end);
-                            let in_window = (window.x_min..=window.x_max).contains(&local.x)
-                                && (window.y_min..=window.y_max).contains(&local.y);
-                            if !in_window {
-                                continue;
-                            }
-                            // Ends from different cells and fractions often coincide.
-                            let key = (
-                                (end.x * 1e3).round() as i64,
-                                (end.y * 1e3).round() as i64,
-                            );
-                            let feasible = *region1.entry(key).or_insert_with(|| {
-                                manoeuvre
-                                    .get_or_insert_with(|| {
-                                        Manoeuvre::new(
-                                            &scenario.vehicle,
-                                            &scenario.margins,
-                                            &space_world,
-                                            space,
-                                            family,
-                                        )
-                                    })
-                                    .classify(DVec2::new(local.x, local.y))
-                                    == Region::Feasible
-                            });
-                            if feasible {
-                                approaches.push(LotMove {
-                                    kind: MoveKind::Approach(kind),
-                                    gear: kind.gear(),
-                                    from: Node::Cell(i),
-                                    to: Node::Ready(k),
-                                    start: cell.pose,
-                                    end,
-                                    shape,
-                                });
-                                break;
-                            }
-                        }
-                    }
-                }
-                (info, approaches, park)
-            })
-            .collect();
-
-        let mut spaces = Vec::with_capacity(per_space.len());
-        let mut approaches = Vec::new();
-        let mut parks = Vec::with_capacity(per_space.len());
-        for (info, a, p) in per_space {
-            spaces.push(info);
-            approaches.extend(a);
-            parks.push(p);
-        }
-        Ok(LotGeometry {
-            grid,
-            spaces,
-            moves,
-            approaches,
-            parks,
-            family,
-        })
+            .collect()
     }
+
+    /// A space's geometry: its goal, its `park` move and the approaches from aisle cells
+    /// that end in its region 1 (none for a space the aisle's heading cannot serve, or
+    /// one occupied when the net is built).
+    fn space_geometry(
+        &self,
+        candidates: &Candidates,
+        family: Family,
+        k: usize,
+        space: &Space,
+    ) -> (SpaceGeometry, Vec<LotMove>, LotMove) {
+        let (scenario, grid, pad) = (self.scenario, self.grid, self.pad);
+        let window = Grid::default();
+        let goal = space.goal_pose(&scenario.vehicle);
+        let park = LotMove {
+            kind: MoveKind::Park,
+            gear: Gear::Reverse,
+            from: Node::Ready(k),
+            to: Node::Parked(k),
+            start: goal,
+            end: goal,
+            shape: Shape::Park,
+        };
+        let mut info = SpaceGeometry {
+            id: space.id.clone(),
+            occupied: space.occupied,
+            goal,
+            skipped: None,
+        };
+        let approach = space.approach_heading_world(&scenario.vehicle);
+        if wrap_pi(approach - grid.frame.theta).abs() > 1e-6 {
+            info.skipped = Some(format!(
+            "space's approach heading {:.1} deg is not the aisle's {:.1} deg: the car in the aisle cannot start its manoeuvre",
+            approach.to_degrees(),
+            grid.frame.theta.to_degrees()
+        ));
+            return (info, Vec::new(), park);
+        }
+        if space.occupied {
+            // The kernel only ever takes spaces (a Free token never comes
+            // back), so RFP_k of a space taken at build time could only be
+            // a dead end: its approaches are not computed.
+            info.skipped =
+                Some("occupied when the net was built: no approach computed".to_string());
+            return (info, Vec::new(), park);
+        }
+        // Rear-axle positions of the checked paths: approach ends in the
+        // window, their starts up to 1.5 columns and a row away, and the
+        // parking manoeuvre from the end down into the space.
+        let (lo, hi) = design_box(
+            space,
+            &scenario.vehicle,
+            DVec2::new(
+                window.x_min - 1.5 * grid.col_length_m - space.length_m,
+                -space.width_m - 1.0,
+            ),
+            DVec2::new(
+                window.x_max + 1.5 * grid.col_length_m,
+                window.y_max + grid.row_width_m,
+            ),
+        );
+        let space_world = crop(&world_for_space(scenario, space), lo, hi, pad);
+        let approaches =
+            ready_approaches(scenario, &space_world, grid, candidates, family, k, space);
+        (info, approaches, park)
+    }
+}
+
+/// The approaches from every aisle cell that end in region 1 of `space`: per cell and
+/// kind, the first fraction whose end the space's manoeuvre enters.
+fn ready_approaches(
+    scenario: &Scenario,
+    space_world: &World,
+    grid: &AisleGrid,
+    candidates: &Candidates,
+    family: Family,
+    k: usize,
+    space: &Space,
+) -> Vec<LotMove> {
+    let window = Grid::default();
+    let mut region1: HashMap<(i64, i64), bool> = HashMap::new();
+    // Built on first use: its in-space moves cost about 0.3 ms.
+    let mut manoeuvre: Option<Manoeuvre> = None;
+    let mut approaches = Vec::new();
+    for (i, cell) in grid.cells.iter().enumerate() {
+        let Some(cands) = candidates.get(i) else {
+            continue;
+        };
+        let mut slot = 0usize;
+        for kind in ManoeuvreKind::ALL {
+            let fractions = fractions_of(kind);
+            let first = slot;
+            slot += fractions.len();
+            for c in first..slot {
+                let Some(&Some((end, shape))) = cands.get(c) else {
+                    continue;
+                };
+                let local = space.world_to_local(&scenario.vehicle, end);
+                let in_window = (window.x_min..=window.x_max).contains(&local.x)
+                    && (window.y_min..=window.y_max).contains(&local.y);
+                if !in_window {
+                    continue;
+                }
+                // Ends from different cells and fractions often coincide.
+                let key = ((end.x * 1e3).round() as i64, (end.y * 1e3).round() as i64);
+                let feasible = *region1.entry(key).or_insert_with(|| {
+                    manoeuvre
+                        .get_or_insert_with(|| {
+                            Manoeuvre::new(
+                                &scenario.vehicle,
+                                &scenario.margins,
+                                space_world,
+                                space,
+                                family,
+                            )
+                        })
+                        .classify(DVec2::new(local.x, local.y))
+                        == Region::Feasible
+                });
+                if feasible {
+                    approaches.push(LotMove {
+                        kind: MoveKind::Approach(kind),
+                        gear: kind.gear(),
+                        from: Node::Cell(i),
+                        to: Node::Ready(k),
+                        start: cell.pose,
+                        end,
+                        shape,
+                    });
+                    break;
+                }
+            }
+        }
+    }
+    approaches
 }

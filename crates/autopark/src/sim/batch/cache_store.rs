@@ -1,7 +1,7 @@
 //! Per-space manoeuvre caches shared across the runs of a batch (see
 //! [`CacheStrategy`]).
 
-use super::CacheStrategy;
+use super::config::CacheStrategy;
 use crate::manoeuvre::cache::SpaceCache;
 use crate::manoeuvre::regions::world_for_space;
 use crate::model::scenario::Scenario;

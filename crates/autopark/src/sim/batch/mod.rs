@@ -13,11 +13,13 @@
 //! it stands, so a shared cache can only cost plans, never contact.
 
 mod cache_store;
+mod config;
 mod summary;
 mod variation;
 
 pub use crate::io::batch_row::BatchRow;
 pub use cache_store::CacheStore;
+pub use config::{BatchConfig, BatchError, CacheStrategy};
 pub use summary::{percentile, reason_class, summarise, wilson_95, BatchSummary, Percentiles};
 pub use variation::{
     apply, event_for, random_start, run_seed, variation, Variation, EVENT_CLEARANCE_M,
@@ -29,135 +31,7 @@ use crate::io::run_record::{Outcome, RunRecord};
 use crate::kernel::routes::KernelRoutes;
 use crate::kernel::Kernel;
 use crate::model::scenario::Scenario;
-use crate::sim::faults::Noise;
 use crate::sim::{simulate_with_caches, SimOptions};
-use serde::{Deserialize, Serialize};
-
-/// Why a batch cannot start.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum BatchError {
-    /// A setting is out of its range.
-    #[error("batch setting `{field}` = {value}: {rule}")]
-    Invalid {
-        /// The [`BatchConfig`] field, dotted (`noise.pose_m`).
-        field: String,
-        /// The value given.
-        value: String,
-        /// The rule it breaks.
-        rule: String,
-    },
-}
-
-fn bad(field: &str, value: impl ToString, rule: &str) -> BatchError {
-    BatchError::Invalid {
-        field: field.to_string(),
-        value: value.to_string(),
-        rule: rule.to_string(),
-    }
-}
-
-/// How runs share the per-space manoeuvre caches.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub enum CacheStrategy {
-    /// One cache set for the lot with every space free, shared by every run: the fewest
-    /// cache builds, but manoeuvres that a parked neighbour blocks are only found out (and
-    /// discarded) when decoded, so fewer usable ready-for-parking points remain.
-    AllFree,
-    /// Each space's cache keyed by the occupancy of the spaces whose centres lie within
-    /// `radius_m` of its own: at most `2^neighbours` builds a space, each with exactly the
-    /// neighbours a manoeuvre can reach.
-    Neighbours {
-        /// Centre distance below which a space counts as a neighbour, metres.
-        radius_m: f64,
-    },
-}
-
-impl Default for CacheStrategy {
-    fn default() -> Self {
-        // 7 m takes the adjacent spaces of a row of 6.5 m parallel spaces and leaves the
-        // other row, across a 6 m aisle, out.
-        CacheStrategy::Neighbours { radius_m: 7.0 }
-    }
-}
-
-/// What to vary and how many runs.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct BatchConfig {
-    /// Number of runs.
-    pub runs: usize,
-    /// Batch seed; run `i` draws from `(seed, i)`.
-    pub seed: u64,
-    /// Faults while driving, the same settings for every run (each run its own draws).
-    pub noise: Noise,
-    /// Draw the start pose in the aisle (else the scenario's start).
-    pub random_start: bool,
-    /// Probability that each space is occupied at the start (`None`: the scenario's).
-    pub random_occupancy: Option<f64>,
-    /// Probability (0..=1) that a run gets one occupancy event while driving.
-    pub events_rate: f64,
-    /// How caches are shared.
-    pub cache: CacheStrategy,
-    /// Stop starting runs after this many seconds (`None`: run them all). Runs go in
-    /// chunks of consecutive indices, so the runs done are always `0..k`, the same
-    /// prefix whatever the thread count.
-    #[serde(default)]
-    pub time_limit_s: Option<f64>,
-}
-
-impl BatchConfig {
-    /// Checks the ranges, naming the field and the value that breaks them.
-    pub fn validate(&self) -> Result<(), BatchError> {
-        if self.runs == 0 {
-            return Err(bad("runs", self.runs, "must be at least 1"));
-        }
-        if let Some(p) = self.random_occupancy {
-            if !(0.0..=1.0).contains(&p) {
-                return Err(bad(
-                    "random_occupancy",
-                    p,
-                    "must be a probability in [0, 1]",
-                ));
-            }
-        }
-        if !(0.0..=1.0).contains(&self.events_rate) {
-            return Err(bad(
-                "events_rate",
-                self.events_rate,
-                "must be a probability in [0, 1] (at most one event a run)",
-            ));
-        }
-        if let Some(t) = self.time_limit_s {
-            if !(t.is_finite() && t > 0.0) {
-                return Err(bad("time_limit_s", t, "must be finite and > 0"));
-            }
-        }
-        if let CacheStrategy::Neighbours { radius_m } = self.cache {
-            if !(radius_m.is_finite() && radius_m >= 0.0) {
-                return Err(bad("cache.radius_m", radius_m, "must be finite and >= 0"));
-            }
-        }
-        let n = &self.noise;
-        for (name, v) in [
-            ("noise.pose_m", n.pose_m),
-            ("noise.heading_rad", n.heading_rad),
-            ("noise.steer_rad", n.steer_rad),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(bad(name, v, "must be finite and >= 0"));
-            }
-        }
-        if let Some(r) = n.steer_rate_limit_rad_s {
-            if !(r.is_finite() && r > 0.0) {
-                return Err(bad(
-                    "noise.steer_rate_limit_rad_s",
-                    r,
-                    "must be finite and > 0",
-                ));
-            }
-        }
-        Ok(())
-    }
-}
 
 /// Runs one variation: builds its kernel and simulates with the shared caches. A run
 /// with an event is driven twice: once without, to learn the first plan's target and
@@ -269,6 +143,7 @@ pub fn run_batch(
 mod tests {
     use super::*;
     use crate::collision::Margins;
+    use crate::sim::faults::Noise;
     use rand::rngs::ChaCha8Rng;
     use rand::SeedableRng;
 

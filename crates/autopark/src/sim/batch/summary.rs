@@ -1,7 +1,7 @@
 //! A batch's statistics: success rate with its Wilson interval, percentiles, failure
 //! reasons by class.
 
-use super::BatchRow;
+use crate::io::batch_row::BatchRow;
 use crate::io::run_record::Outcome;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;

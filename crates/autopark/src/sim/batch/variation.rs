@@ -1,7 +1,7 @@
 //! One run's variation of the scenario: start pose, occupancy, an occupancy event while
 //! driving, each drawn from the run's own seed.
 
-use super::BatchConfig;
+use super::config::BatchConfig;
 use crate::collision::{Margins, Obstacle, ObstacleId, ObstacleKind, World};
 use crate::io::run_record::RunRecord;
 use crate::kernel::Kernel;
