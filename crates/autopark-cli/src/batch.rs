@@ -352,14 +352,8 @@ mod tests {
     #[test]
     fn settings_out_of_range_name_their_flag() {
         let cfg = BatchConfig {
-            runs: 1,
-            seed: 0,
-            noise: Noise::default(),
-            random_start: false,
             random_occupancy: Some(1.5),
-            events_rate: 0.0,
-            cache: CacheStrategy::AllFree,
-            time_limit_s: None,
+            ..BatchConfig::default()
         };
         let e = flag_error(cfg.validate().unwrap_err()).to_string();
         assert!(

@@ -80,6 +80,24 @@ struct Entry {
     numbers: String,
 }
 
+/// The output folder and the scenario copies every experiment reads.
+struct Paper {
+    out: PathBuf,
+    sc_dir: PathBuf,
+}
+
+impl Paper {
+    fn scen(&self, n: &str) -> String {
+        self.sc_dir.join(n).display().to_string()
+    }
+    fn dir(&self, n: &str) -> String {
+        self.out.join(n).display().to_string()
+    }
+    fn load(&self, n: &str) -> Result<Scenario> {
+        crate::files::scenario(&self.sc_dir.join(n)).with_context(|| format!("loading {n}"))
+    }
+}
+
 /// Runs every experiment.
 pub fn run(args: Args) -> Result<()> {
     let out = &args.out;
@@ -88,27 +106,49 @@ pub fn run(args: Args) -> Result<()> {
     for (name, text) in SCENARIOS {
         std::fs::write(sc_dir.join(name), text).with_context(|| format!("writing {name}"))?;
     }
-    let scen = |n: &str| sc_dir.join(n).display().to_string();
-    let dir = |n: &str| out.join(n).display().to_string();
-    let load =
-        |n: &str| crate::files::scenario(&sc_dir.join(n)).with_context(|| format!("loading {n}"));
-    let mut entries = Vec::new();
+    let p = Paper {
+        out: out.clone(),
+        sc_dir,
+    };
+    let entries = vec![
+        fig02_paths(&p)?,
+        fig06_regions(&p)?,
+        fig09_nets(&p)?,
+        fig19_tuning(&p, args.tune_generations)?,
+        fig22_tracking(&p)?,
+        fig23_both_sides(&p)?,
+        fig25_plans(&p)?,
+        movies(&p)?,
+    ];
 
-    // Fig. 2
+    let index = out.join("index.html");
+    std::fs::write(&index, index_page(&entries))
+        .with_context(|| format!("writing {}", index.display()))?;
+    println!("wrote {}", index.display());
+    Ok(())
+}
+
+/// Fig. 2: the family of Eq. 6 reference paths.
+fn fig02_paths(p: &Paper) -> Result<Entry> {
+    let dir = |n: &str| p.dir(n);
     println!("[1/8] Fig. 2: reference paths");
     crate::paths::run(sub(&words(&["--out", &dir("fig02-paths")]))?)?;
-    entries.push(Entry {
+    Ok(Entry {
         paper: "Fig. 2",
         what: "reference paths of Eq. 6 (dashed: above kappa_max)",
         command: format!("autopark paths --out {}", dir("fig02-paths")),
         images: vec!["fig02-paths/paths.png".into()],
         links: vec![],
         numbers: format!("kappa_max = {:.4} 1/m", Vehicle::camry().kappa_max()),
-    });
+    })
+}
 
-    // Figs. 6-7
+/// Figs. 6-7: ready-for-parking regions of one space per family, and of every space of the lot.
+fn fig06_regions(p: &Paper) -> Result<Entry> {
+    let scen = |n: &str| p.scen(n);
+    let dir = |n: &str| p.dir(n);
     println!("[2/8] Figs. 6-7: ready-for-parking regions");
-    let single = load("paper-single-space.toml")?;
+    let single = p.load("paper-single-space.toml")?;
     let mut nums = String::new();
     for fam in ["arcs", "quintic"] {
         let d = dir(&format!("fig06-regions-{fam}"));
@@ -139,16 +179,20 @@ pub fn run(args: Args) -> Result<()> {
         "--out",
         &dir("fig07-lot-regions"),
     ]))?)?;
-    entries.push(Entry {
+    Ok(Entry {
         paper: "Figs. 6-7",
         what: "regions 1-4 of the 6.5 m space S2 between parked cars, per family; region 1 of every space of paper-lot",
         command: format!("autopark regions {} --space S2 --family arcs|quintic; autopark regions {} --step 0.25", scen("paper-single-space.toml"), scen("paper-lot.toml")),
         images: vec!["fig06-regions-arcs/regions.png".into(), "fig06-regions-quintic/regions.png".into(), "fig07-lot-regions/regions.png".into()],
         links: vec!["fig06-regions-arcs/regions.csv".into()],
         numbers: nums,
-    });
+    })
+}
 
-    // Figs. 9-12
+/// Figs. 9-12: the demonstrative 3 x 3 net and its routes, and the lot's net.
+fn fig09_nets(p: &Paper) -> Result<Entry> {
+    let scen = |n: &str| p.scen(n);
+    let dir = |n: &str| p.dir(n);
     println!("[3/8] Figs. 9-12: the demonstrative Petri net");
     crate::net::run(sub(&words(&[
         "--demo-case",
@@ -172,7 +216,7 @@ pub fn run(args: Args) -> Result<()> {
             2,
         )
         .map_err(|e| anyhow!("{e}"))?;
-    entries.push(Entry {
+    Ok(Entry {
         paper: "Figs. 9-12",
         what: "3 x 3 net around a space, routes from P8 to P5; the lot's net",
         command: format!(
@@ -193,14 +237,17 @@ pub fn run(args: Args) -> Result<()> {
             .map(|r| r.describe())
             .collect::<Vec<_>>()
             .join("; "),
-    });
+    })
+}
 
-    // Figs. 19-21
+/// Figs. 19-21: goal seeking before and after GA tuning.
+fn fig19_tuning(p: &Paper, tune_generations: usize) -> Result<Entry> {
+    let dir = |n: &str| p.dir(n);
     println!(
         "[4/8] Figs. 19-21: goal seeking, before and after GA tuning ({} generations)",
-        args.tune_generations
+        tune_generations
     );
-    let gens = args.tune_generations.to_string();
+    let gens = tune_generations.to_string();
     crate::tune::run(sub(&words(&[
         "--generations",
         &gens,
@@ -220,7 +267,7 @@ pub fn run(args: Args) -> Result<()> {
         &DriveOptions::default(),
     )
     .map_err(|e| anyhow!("{e}"))?;
-    let tuned_text = std::fs::read_to_string(out.join("fig19-tune/controller.fll"))
+    let tuned_text = std::fs::read_to_string(p.out.join("fig19-tune/controller.fll"))
         .context("reading the tuned controller")?;
     let mut after = TwoStageController::from_fll(&tuned_text).map_err(|e| anyhow!("{e}"))?;
     let ra = seek_goal(
@@ -232,7 +279,7 @@ pub fn run(args: Args) -> Result<()> {
         &DriveOptions::default(),
     )
     .map_err(|e| anyhow!("{e}"))?;
-    entries.push(Entry {
+    Ok(Entry {
         paper: "Figs. 19-21",
         what: "(20, 30, -50 deg) to (50, 70, 60 deg): trajectories, membership functions, d_e/u1/u2, before and after tuning",
         command: format!("autopark tune --generations {gens} --out {}", dir("fig19-tune")),
@@ -247,34 +294,42 @@ pub fn run(args: Args) -> Result<()> {
             ra.final_distance_m,
             ra.final_heading_error_rad.to_degrees()
         ),
-    });
+    })
+}
 
-    // Fig. 22
+/// Fig. 22: reverse tracking of the quintic.
+fn fig22_tracking(p: &Paper) -> Result<Entry> {
     println!("[5/8] Fig. 22: reverse tracking of the quintic");
-    let nums22 = fig22(&out.join("fig22-tracking.png"))?;
-    entries.push(Entry {
+    let nums22 = fig22(&p.out.join("fig22-tracking.png"))?;
+    Ok(Entry {
         paper: "Fig. 22",
         what: "parallel parking from (10, 4, -10 deg) and (8, 6.5, 60 deg) to (0, 0, 0): tracked vs reference",
         command: "autopark paper (drawn here)".into(),
         images: vec!["fig22-tracking.png".into()],
         links: vec![],
         numbers: nums22,
-    });
+    })
+}
 
-    // Figs. 23-24
+/// Figs. 23-24: entering a space on either side of the aisle.
+fn fig23_both_sides(p: &Paper) -> Result<Entry> {
     println!("[6/8] Figs. 23-24: entering from either side");
-    let lot = load("paper-lot.toml")?;
-    let nums23 = fig23(&lot, &out.join("fig23-both-sides.png"))?;
-    entries.push(Entry {
+    let lot = p.load("paper-lot.toml")?;
+    let nums23 = fig23(&lot, &p.out.join("fig23-both-sides.png"))?;
+    Ok(Entry {
         paper: "Figs. 23-24",
         what: "the car in P5 of a space on its right (S4) and of one on its left (S7, mirrored manoeuvre)",
         command: "autopark paper (drawn here)".into(),
         images: vec!["fig23-both-sides.png".into()],
         links: vec![],
         numbers: nums23,
-    });
+    })
+}
 
-    // Figs. 25-28
+/// Figs. 25-28: GA path planning on the lot, with equal weights and with N_g emphasised.
+fn fig25_plans(p: &Paper) -> Result<Entry> {
+    let scen = |n: &str| p.scen(n);
+    let dir = |n: &str| p.dir(n);
     println!("[7/8] Figs. 25-28: GA path planning on the lot (20 x 50)");
     let mut nums25 = String::new();
     for (tag, weights) in [("equal", "1,1,1"), ("gears", "1,4,1")] {
@@ -291,7 +346,7 @@ pub fn run(args: Args) -> Result<()> {
             &d,
         ]))?)?;
         let pj: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(
-            out.join(format!("fig25-plan-{tag}/plan.json")),
+            p.out.join(format!("fig25-plan-{tag}/plan.json")),
         )?)?;
         let _ = write!(
             nums25,
@@ -302,16 +357,18 @@ pub fn run(args: Args) -> Result<()> {
             pj["steer_sum_rad"].as_f64().unwrap_or(f64::NAN)
         );
     }
-    entries.push(Entry {
+    Ok(Entry {
         paper: "Figs. 25-28",
         what: "the chosen path on the lot and fitness / D / N_g / phi per generation (equal weights, and N_g emphasised as Fig. 26)",
         command: format!("autopark plan {} --weights 1,1,1 | 1,4,1", scen("paper-lot.toml")),
         images: vec!["fig25-plan-equal/plan.png".into(), "fig25-plan-equal/convergence.png".into(), "fig25-plan-gears/plan.png".into(), "fig25-plan-gears/convergence.png".into()],
         links: vec!["fig25-plan-equal/plan.json".into(), "fig25-plan-equal/history.csv".into()],
         numbers: nums25,
-    });
+    })
+}
 
-    // Movies 1-3
+/// Movies 1-3: the whole loop.
+fn movies(p: &Paper) -> Result<Entry> {
     println!("[8/8] movies 1-3: the whole loop");
     let mut nums_m = String::new();
     let mut links = Vec::new();
@@ -323,9 +380,9 @@ pub fn run(args: Args) -> Result<()> {
     .iter()
     .enumerate()
     {
-        let sc = load(name)?;
+        let sc = p.load(name)?;
         let mut ctrl = TwoStageController::paper_unoptimised();
-        let d = out.join(format!("movie{}", i + 1));
+        let d = p.out.join(format!("movie{}", i + 1));
         let r = crate::run::run_scenario(&sc, &mut ctrl, &d)?;
         let _ = write!(
             nums_m,
@@ -342,20 +399,14 @@ pub fn run(args: Args) -> Result<()> {
         );
         links.push(format!("movie{}/report.html", i + 1));
     }
-    entries.push(Entry {
+    Ok(Entry {
         paper: "movies 1-3",
         what: "no event; the first space occupied at the start; the planned space taken while driving (animated reports with the net's marking)",
         command: "autopark run <scenario> (each movie)".into(),
         images: vec![],
         links,
         numbers: nums_m,
-    });
-
-    let index = out.join("index.html");
-    std::fs::write(&index, index_page(&entries))
-        .with_context(|| format!("writing {}", index.display()))?;
-    println!("wrote {}", index.display());
-    Ok(())
+    })
 }
 
 fn esc(s: &str) -> String {

@@ -334,9 +334,21 @@ fn pursue_segment(
     }
     let st = ctrl.steer(*pose, end, gear)?;
     steps.push(record(*pose, *t, 0.0, 0.0, &st));
+    Ok(stopped(gear, steps, *pose, end, tol, max_dev))
+}
+
+/// A gear run stopped at `pose`: how far from its end `end` and whether within `tol`.
+fn stopped(
+    gear: Gear,
+    steps: Vec<StepRecord>,
+    pose: Pose,
+    end: Pose,
+    tol: Tolerance,
+    max_dev: f64,
+) -> SegmentRun {
     let d = (end.position() - pose.position()).length();
     let h = heading_error(pose.theta, end.theta);
-    Ok(SegmentRun {
+    SegmentRun {
         gear,
         steps,
         reached: tol.contains(d, h),
@@ -344,7 +356,7 @@ fn pursue_segment(
         final_heading_error_rad: h,
         max_deviation_m: max_dev,
         correction: false,
-    })
+    }
 }
 
 /// Arc length before a segment's end from which crossing its end line ends the segment.
@@ -426,28 +438,18 @@ fn feed_forward_segment(
         *pose = Pose::new(next.x, next.y, wrap_pi(next.theta));
         *t += opts.drive.dt_secs;
     }
-    let d = (end.position() - pose.position()).length();
-    let h = heading_error(pose.theta, end.theta);
     steps.push(StepRecord {
         t: *t,
         pose: *pose,
         phi_rad: 0.0,
         v_mps: 0.0,
         gear,
-        d_e_m: d,
+        d_e_m: (end.position() - pose.position()).length(),
         u1_rad: 0.0,
         u2_rad: 0.0,
         theta_e_rad: 0.0,
     });
-    Ok(SegmentRun {
-        gear,
-        steps,
-        reached: tol.contains(d, h),
-        final_distance_m: d,
-        final_heading_error_rad: h,
-        max_deviation_m: max_dev,
-        correction: false,
-    })
+    Ok(stopped(gear, steps, *pose, end, tol, max_dev))
 }
 
 #[cfg(test)]

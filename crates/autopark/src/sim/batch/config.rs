@@ -74,6 +74,22 @@ pub struct BatchConfig {
     pub time_limit_s: Option<f64>,
 }
 
+impl Default for BatchConfig {
+    /// One run of the scenario as it is: its start and occupancy, no events, no faults.
+    fn default() -> Self {
+        BatchConfig {
+            runs: 1,
+            seed: 0,
+            noise: Noise::default(),
+            random_start: false,
+            random_occupancy: None,
+            events_rate: 0.0,
+            cache: CacheStrategy::default(),
+            time_limit_s: None,
+        }
+    }
+}
+
 impl BatchConfig {
     /// Checks the ranges, naming the field and the value that breaks them.
     pub fn validate(&self) -> Result<(), BatchError> {

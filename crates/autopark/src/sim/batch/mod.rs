@@ -211,14 +211,8 @@ mod tests {
     #[test]
     fn bad_arguments_name_themselves() {
         let mut cfg = BatchConfig {
-            runs: 1,
-            seed: 0,
-            noise: Noise::default(),
-            random_start: false,
             random_occupancy: Some(1.5),
-            events_rate: 0.0,
-            cache: CacheStrategy::AllFree,
-            time_limit_s: None,
+            ..BatchConfig::default()
         };
         let e = cfg.validate().unwrap_err().to_string();
         assert!(e.contains("random_occupancy") && e.contains("1.5"), "{e}");
