@@ -1,4 +1,4 @@
-//! `autopark paper`: every experiment of the paper (SPEC §9), each written as a figure,
+//! `autopark paper`: every experiment of the paper (docs/design.md §4.11), each written as a figure,
 //! with an index page that links them and tabulates their numbers.
 //!
 //! The figures come from the same subcommands a user runs (`paths`, `regions`, `net`,

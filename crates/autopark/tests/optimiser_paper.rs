@@ -1,4 +1,4 @@
-//! Issue-5 behaviour of the path optimiser on the shipped lot (SPEC §6, paper Figs. 25-28).
+//! Issue-5 behaviour of the path optimiser on the shipped lot (docs/design.md §4.7, paper Figs. 25-28).
 
 use autopark::collision::{Margins, ValidityChecker};
 use autopark::kernel::routes::KernelRoutes;

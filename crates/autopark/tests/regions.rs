@@ -47,7 +47,7 @@ fn quintic_between_parked_cars_and_without_neighbours() {
     println!("quintic between {between:?} free {free:?}");
     // With no neighbours the paper's single reverse quintic has room.
     assert!(free[1] > 0);
-    // Between parked cars in a 6.5 m space it has none (SPEC §3: about 7.5-8 m is needed).
+    // Between parked cars in a 6.5 m space it has none (docs/design.md §4.3: about 7.5-8 m is needed).
     assert_eq!(between[1], 0);
     // Curvature rules out the starts close behind the goal in both.
     assert!(between[3] > 0 && free[3] > 0);

@@ -1,4 +1,4 @@
-//! The aisle of a lot cut into the cells that become the lot net's places (SPEC §5).
+//! The aisle of a lot cut into the cells that become the lot net's places (docs/design.md §4.6.3).
 //!
 //! The aisle is the band of the drivable area between the rows of spaces, along the
 //! spaces' heading. It is cut into three rows (a third of the aisle wide each, so the

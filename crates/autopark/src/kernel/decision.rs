@@ -1,5 +1,5 @@
 //! The decision kernel: the lot net, the current marking, and the routes to the free
-//! spaces read off the engine's reachability graph (paper §3.2, SPEC §5).
+//! spaces read off the engine's reachability graph (paper §3.2, docs/design.md §4.6.5).
 //!
 //! When a space is taken, its `Free` token goes: every route to its `PG` is disabled
 //! and the kernel answers from the current marking with the routes that remain, the
@@ -94,7 +94,7 @@ pub struct LotRoute {
     pub places: Vec<String>,
     /// Gear of each transition.
     pub gears: Vec<Gear>,
-    /// N_g as SPEC §3 counts it: the number of maximal runs of one gear.
+    /// N_g as docs/design.md §2 counts it: the number of maximal runs of one gear.
     pub gear_changes: usize,
     /// The maximal runs of one gear.
     pub gear_runs: Vec<GearRun>,

@@ -228,7 +228,7 @@ impl Route {
         self.moves.iter().map(|m| m.kind).collect()
     }
 
-    /// N_g as SPEC §3 counts it (a term of Eq. 11): the number of maximal runs of one
+    /// N_g as docs/design.md §2 counts it (a term of Eq. 11): the number of maximal runs of one
     /// gear over the moves (T3 then T5 is reverse, forward: two).
     pub fn gear_changes(&self) -> usize {
         let changes = self

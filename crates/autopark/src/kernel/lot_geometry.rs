@@ -1,4 +1,4 @@
-//! Which manoeuvres between the lot net's places the geometry allows (SPEC §5).
+//! Which manoeuvres between the lot net's places the geometry allows (docs/design.md §4.6.3).
 //!
 //! Everything here is geometry: the aisle's cells, the straight and lateral moves
 //! between neighbouring cells that are within `kappa_max` and whose swept footprint

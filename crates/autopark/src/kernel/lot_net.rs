@@ -1,4 +1,4 @@
-//! The lot-wide Petri net (SPEC §5): one place per free cell of the aisle, and per
+//! The lot-wide Petri net (docs/design.md §4.6.3): one place per free cell of the aisle, and per
 //! space k a ready-for-parking place `RFP_k`, a parked place `PG_k` and a resource
 //! place `Free_k` holding one token while the space is free.
 //!
