@@ -9,12 +9,12 @@
 //! obstacle are counted and reported, so a run through a parked car is visible
 //! rather than hidden. `autopark run` drives the planned, collision-free path.
 
-use crate::plot::{bounds, draw_lot, init_font, size_for};
-use anyhow::{bail, Context, Result};
+use crate::common::{setup, show, GoalArgs, Setup};
+use crate::plot::{car_outline, draw_lot, init_font, pe, size_long, view_bounds};
+use anyhow::{Context, Result};
 use autopark::collision::Margins;
 use autopark::control::{seek_goal, DriveOptions, Run, StepRecord, TwoStageController};
 use autopark::model::path::Gear;
-use autopark::model::scenario::Scenario;
 use autopark::model::vehicle::{Pose, Vehicle};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -23,167 +23,12 @@ use std::path::{Path, PathBuf};
 /// Arguments of `autopark drive`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// Scenario file (TOML): start at its start, seek its first free space's goal pose.
-    /// Goal seeking only: obstacles are drawn and contacts counted, not avoided; a
-    /// parallel space is usually entered with --reverse.
-    scenario: Option<PathBuf>,
-    /// Start pose as x,y,theta_deg (overrides the scenario's).
-    #[arg(long, value_parser = parse_pose, allow_hyphen_values = true)]
-    start: Option<Pose>,
-    /// Goal pose as x,y,theta_deg (overrides the scenario's space).
-    #[arg(long, value_parser = parse_pose, allow_hyphen_values = true)]
-    goal: Option<Pose>,
-    /// Controller FLL file (default: the scenario's, else the shipped unoptimised one).
-    #[arg(long)]
-    controller: Option<PathBuf>,
-    /// Drive in reverse (the virtual-car rule of §4).
-    #[arg(long)]
-    reverse: bool,
+    #[command(flatten)]
+    goal: GoalArgs,
     /// Output directory: trajectory.csv (t [s], x, y [m], theta, phi [rad], v [m/s]),
     /// trajectory.png, responses.png.
     #[arg(long, default_value = "out/drive")]
     out: PathBuf,
-}
-
-/// Parses `x,y,theta_deg` into a pose (radians inside).
-///
-/// Used as a clap value parser, so the message clap prints names the argument.
-pub fn parse_pose(s: &str) -> Result<Pose, String> {
-    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
-    let [x, y, t] = parts.as_slice() else {
-        return Err(format!("expected x,y,theta_deg (three numbers), got `{s}`"));
-    };
-    let num = |name: &str, v: &str| -> Result<f64, String> {
-        v.parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| format!("{name} `{v}` is not a finite number"))
-    };
-    Ok(Pose::new(
-        num("x", x)?,
-        num("y", y)?,
-        num("theta_deg", t)?.to_radians(),
-    ))
-}
-
-/// What a goal-seeking command drives: from where, to where, with which car.
-pub struct Setup {
-    /// The scenario, if one was given (for the lot in the figures).
-    pub scenario: Option<Scenario>,
-    /// The car.
-    pub vehicle: Vehicle,
-    /// Start pose.
-    pub start: Pose,
-    /// Goal pose.
-    pub goal: Pose,
-    /// Gear of the run.
-    pub gear: Gear,
-    /// Control step, seconds.
-    pub dt_secs: f64,
-}
-
-/// Resolves scenario, `--start`, `--goal` and `--reverse` into a run to drive.
-/// `default` is used when neither a scenario nor the poses are given.
-pub fn setup(
-    scenario: Option<&Path>,
-    start: Option<Pose>,
-    goal: Option<Pose>,
-    reverse: bool,
-    default: Option<(Pose, Pose)>,
-) -> Result<Setup> {
-    let gear = if reverse {
-        Gear::Reverse
-    } else {
-        Gear::Forward
-    };
-    let dt_default = DriveOptions::default().dt_secs;
-    let Some(path) = scenario else {
-        let (s, g) = match (start, goal, default) {
-            (Some(s), Some(g), _) => (s, g),
-            (None, None, Some(d)) => d,
-            (None, None, None) => bail!("give a SCENARIO or both --start and --goal"),
-            (Some(_), None, _) => {
-                bail!("--goal: missing (needed with --start when no SCENARIO is given)")
-            }
-            (None, Some(_), _) => {
-                bail!("--start: missing (needed with --goal when no SCENARIO is given)")
-            }
-        };
-        return Ok(Setup {
-            scenario: None,
-            vehicle: Vehicle::camry(),
-            start: s,
-            goal: g,
-            gear,
-            dt_secs: dt_default,
-        });
-    };
-    let sc = crate::files::scenario(path).with_context(|| format!("loading {}", path.display()))?;
-    let goal = match goal {
-        Some(g) => g,
-        None => sc
-            .spaces
-            .iter()
-            .find(|s| !s.occupied)
-            .map(|s| s.goal_pose(&sc.vehicle))
-            .with_context(|| format!("{}: every space is occupied; give --goal", path.display()))?,
-    };
-    Ok(Setup {
-        vehicle: sc.vehicle,
-        start: start.unwrap_or(sc.start),
-        goal,
-        gear,
-        dt_secs: sc.controller.dt_s,
-        scenario: Some(sc),
-    })
-}
-
-/// Converts a plotters error (not `Send`/`Sync`) into an anyhow error.
-pub fn pe<E: std::fmt::Display>(e: E) -> anyhow::Error {
-    anyhow::anyhow!("drawing: {e}")
-}
-
-/// The closed outline of the car's footprint at `pose`.
-pub fn car_outline(vehicle: &Vehicle, pose: Pose) -> Vec<(f64, f64)> {
-    let mut v: Vec<(f64, f64)> = vehicle.corners(pose).iter().map(|c| (c.x, c.y)).collect();
-    if let Some(f) = v.first().copied() {
-        v.push(f);
-    }
-    v
-}
-
-/// The world box that holds `poses` with their footprints (and the lot, if any),
-/// with the sides stretched to make a pleasant picture.
-pub fn view_bounds(
-    sc: Option<&Scenario>,
-    vehicle: &Vehicle,
-    poses: impl IntoIterator<Item = Pose>,
-) -> (f64, f64, f64, f64) {
-    let r = vehicle.half_diagonal() + 1.0;
-    let mut b = sc.map(bounds).unwrap_or((
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-    ));
-    for p in poses {
-        b = (
-            b.0.min(p.x - r),
-            b.1.max(p.x + r),
-            b.2.min(p.y - r),
-            b.3.max(p.y + r),
-        );
-    }
-    if !(b.0.is_finite() && b.1.is_finite() && b.2.is_finite() && b.3.is_finite()) {
-        return (-10.0, 10.0, -10.0, 10.0);
-    }
-    b
-}
-
-/// Pixel size for `b` with the long side near `long_px`, equal scale on both axes.
-pub fn size_long(b: (f64, f64, f64, f64), long_px: f64) -> (u32, u32) {
-    let span = (b.1 - b.0).max(b.3 - b.2).max(1e-6);
-    size_for(b, long_px / span)
 }
 
 /// Draws one run: its rear-axle path, car outlines every `every_s` seconds and at
@@ -457,21 +302,11 @@ pub fn drive_run(ctrl: &mut TwoStageController, setup: &Setup) -> Result<Run> {
     .context("closed-loop run")
 }
 
-/// `x, y, theta_deg` for printing.
-pub fn show(p: Pose) -> String {
-    format!("({:.2}, {:.2}, {:.1} deg)", p.x, p.y, p.theta.to_degrees())
-}
-
 /// `autopark drive`.
 pub fn run(args: Args) -> Result<()> {
-    let setup = setup(
-        args.scenario.as_deref(),
-        args.start,
-        args.goal,
-        args.reverse,
-        None,
-    )?;
-    let mut ctrl = crate::files::controller(args.controller.as_deref(), setup.scenario.as_ref())?;
+    let g = &args.goal;
+    let setup = setup(g.scenario.as_deref(), g.start, g.goal, g.reverse, None)?;
+    let mut ctrl = crate::files::controller(g.controller.as_deref(), setup.scenario.as_ref())?;
     let run = drive_run(&mut ctrl, &setup)?;
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating {}", args.out.display()))?;

@@ -2,6 +2,7 @@
 
 mod batch;
 mod check;
+mod common;
 mod drive;
 mod files;
 mod fuzzy_cmd;

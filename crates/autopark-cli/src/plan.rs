@@ -1,8 +1,8 @@
 //! `autopark plan`: one GA path plan (paper §3.3, Eq. 11) from the scenario's
 //! start, with the paper's Fig. 26 (convergence) and the chosen path on the lot.
 
-use crate::drive::{car_outline, pe};
 use crate::plot::{bounds, draw_lot, init_font, size_for};
+use crate::plot::{car_outline, pe};
 use anyhow::{bail, Context, Result};
 use autopark::io::run_record::{SegmentRecord, VehicleRecord, WorldRecord};
 use autopark::manoeuvre::cache::space_caches;

@@ -1,7 +1,9 @@
-//! Drawing helpers shared by the figures: the bundled font and the lot.
+//! Drawing helpers shared by the figures: the bundled font, the lot, the car, the view and
+//! the picture size, and plotters errors as anyhow errors.
 
 use autopark::collision::{ObstacleKind, World};
 use autopark::model::scenario::Scenario;
+use autopark::model::vehicle::{Pose, Vehicle};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::sync::Once;
@@ -92,4 +94,52 @@ where
             .map_err(|e| anyhow::anyhow!("{e}"))?;
     }
     Ok(())
+}
+
+/// Converts a plotters error (not `Send`/`Sync`) into an anyhow error.
+pub fn pe<E: std::fmt::Display>(e: E) -> anyhow::Error {
+    anyhow::anyhow!("drawing: {e}")
+}
+
+/// The closed outline of the car's footprint at `pose`.
+pub fn car_outline(vehicle: &Vehicle, pose: Pose) -> Vec<(f64, f64)> {
+    let mut v: Vec<(f64, f64)> = vehicle.corners(pose).iter().map(|c| (c.x, c.y)).collect();
+    if let Some(f) = v.first().copied() {
+        v.push(f);
+    }
+    v
+}
+
+/// The world box that holds `poses` with their footprints (and the lot, if any),
+/// with the sides stretched to make a pleasant picture.
+pub fn view_bounds(
+    sc: Option<&Scenario>,
+    vehicle: &Vehicle,
+    poses: impl IntoIterator<Item = Pose>,
+) -> (f64, f64, f64, f64) {
+    let r = vehicle.half_diagonal() + 1.0;
+    let mut b = sc.map(bounds).unwrap_or((
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    ));
+    for p in poses {
+        b = (
+            b.0.min(p.x - r),
+            b.1.max(p.x + r),
+            b.2.min(p.y - r),
+            b.3.max(p.y + r),
+        );
+    }
+    if !(b.0.is_finite() && b.1.is_finite() && b.2.is_finite() && b.3.is_finite()) {
+        return (-10.0, 10.0, -10.0, 10.0);
+    }
+    b
+}
+
+/// Pixel size for `b` with the long side near `long_px`, equal scale on both axes.
+pub fn size_long(b: (f64, f64, f64, f64), long_px: f64) -> (u32, u32) {
+    let span = (b.1 - b.0).max(b.3 - b.2).max(1e-6);
+    size_for(b, long_px / span)
 }

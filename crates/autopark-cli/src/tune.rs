@@ -2,7 +2,9 @@
 //! closed-loop run (paper §4.2, Eqs. 16-18), with the paper's Figs. 19-21 before
 //! and after.
 
-use crate::drive::{draw_responses, draw_trajectories, drive_run, parse_pose, pe, setup, show};
+use crate::common::{setup, show, GoalArgs};
+use crate::drive::{draw_responses, draw_trajectories, drive_run};
+use crate::plot::pe;
 use anyhow::{bail, Context, Result};
 use autopark::control::tuning::{tune, TuningCase, TuningOptions};
 use autopark::model::vehicle::Pose;
@@ -22,20 +24,8 @@ pub fn paper_case() -> (Pose, Pose) {
 /// Arguments of `autopark tune`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// Scenario file (TOML): tune on the run from its start to its first free space's goal.
-    scenario: Option<PathBuf>,
-    /// Start pose as x,y,theta_deg (default: the paper's 20,30,-50).
-    #[arg(long, value_parser = parse_pose, allow_hyphen_values = true)]
-    start: Option<Pose>,
-    /// Goal pose as x,y,theta_deg (default: the paper's 50,70,60).
-    #[arg(long, value_parser = parse_pose, allow_hyphen_values = true)]
-    goal: Option<Pose>,
-    /// Tune on a reverse run.
-    #[arg(long)]
-    reverse: bool,
-    /// Controller to start from (FLL; default: the scenario's, else the unoptimised one).
-    #[arg(long)]
-    controller: Option<PathBuf>,
+    #[command(flatten)]
+    goal: GoalArgs,
     /// GA population (paper: 20).
     #[arg(long, default_value_t = 20)]
     population: usize,
@@ -62,15 +52,10 @@ pub fn run(args: Args) -> Result<()> {
     if args.generations < 1 {
         bail!("--generations {}: must be at least 1", args.generations);
     }
-    let paper = (args.start.is_none() && args.goal.is_none()).then(paper_case);
-    let setup = setup(
-        args.scenario.as_deref(),
-        args.start,
-        args.goal,
-        args.reverse,
-        paper,
-    )?;
-    let base = crate::files::controller(args.controller.as_deref(), setup.scenario.as_ref())?;
+    let g = &args.goal;
+    let paper = (g.start.is_none() && g.goal.is_none()).then(paper_case);
+    let setup = setup(g.scenario.as_deref(), g.start, g.goal, g.reverse, paper)?;
+    let base = crate::files::controller(g.controller.as_deref(), setup.scenario.as_ref())?;
     let mut opts = TuningOptions::default();
     opts.ga.population = args.population;
     opts.ga.generations = args.generations;

@@ -1,0 +1,131 @@
+//! What the goal-seeking commands (`drive`, `tune`) share: their arguments, pose parsing
+//! and printing, and the resolution of a scenario or poses into a run to drive.
+
+use anyhow::{bail, Context, Result};
+use autopark::control::DriveOptions;
+use autopark::model::path::Gear;
+use autopark::model::scenario::Scenario;
+use autopark::model::vehicle::{Pose, Vehicle};
+use std::path::{Path, PathBuf};
+
+/// The arguments of a goal-seeking command.
+#[derive(clap::Args)]
+pub struct GoalArgs {
+    /// Scenario file (TOML): start at its start, seek its first free space's goal pose.
+    /// Goal seeking only: obstacles are drawn and contacts counted, not avoided; a
+    /// parallel space is usually entered with --reverse.
+    pub scenario: Option<PathBuf>,
+    /// Start pose as x,y,theta_deg (overrides the scenario's; `tune` without a scenario
+    /// defaults to the paper's 20,30,-50).
+    #[arg(long, value_parser = parse_pose, allow_hyphen_values = true)]
+    pub start: Option<Pose>,
+    /// Goal pose as x,y,theta_deg (overrides the scenario's space; `tune` without a
+    /// scenario defaults to the paper's 50,70,60).
+    #[arg(long, value_parser = parse_pose, allow_hyphen_values = true)]
+    pub goal: Option<Pose>,
+    /// Controller FLL file (default: the scenario's, else the shipped unoptimised one);
+    /// `tune` starts from it.
+    #[arg(long)]
+    pub controller: Option<PathBuf>,
+    /// Drive in reverse (the virtual-car rule of §4).
+    #[arg(long)]
+    pub reverse: bool,
+}
+
+/// Parses `x,y,theta_deg` into a pose (radians inside).
+///
+/// Used as a clap value parser, so the message clap prints names the argument.
+pub fn parse_pose(s: &str) -> Result<Pose, String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    let [x, y, t] = parts.as_slice() else {
+        return Err(format!("expected x,y,theta_deg (three numbers), got `{s}`"));
+    };
+    let num = |name: &str, v: &str| -> Result<f64, String> {
+        v.parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("{name} `{v}` is not a finite number"))
+    };
+    Ok(Pose::new(
+        num("x", x)?,
+        num("y", y)?,
+        num("theta_deg", t)?.to_radians(),
+    ))
+}
+
+/// What a goal-seeking command drives: from where, to where, with which car.
+pub struct Setup {
+    /// The scenario, if one was given (for the lot in the figures).
+    pub scenario: Option<Scenario>,
+    /// The car.
+    pub vehicle: Vehicle,
+    /// Start pose.
+    pub start: Pose,
+    /// Goal pose.
+    pub goal: Pose,
+    /// Gear of the run.
+    pub gear: Gear,
+    /// Control step, seconds.
+    pub dt_secs: f64,
+}
+
+/// Resolves scenario, `--start`, `--goal` and `--reverse` into a run to drive.
+/// `default` is used when neither a scenario nor the poses are given.
+pub fn setup(
+    scenario: Option<&Path>,
+    start: Option<Pose>,
+    goal: Option<Pose>,
+    reverse: bool,
+    default: Option<(Pose, Pose)>,
+) -> Result<Setup> {
+    let gear = if reverse {
+        Gear::Reverse
+    } else {
+        Gear::Forward
+    };
+    let dt_default = DriveOptions::default().dt_secs;
+    let Some(path) = scenario else {
+        let (s, g) = match (start, goal, default) {
+            (Some(s), Some(g), _) => (s, g),
+            (None, None, Some(d)) => d,
+            (None, None, None) => bail!("give a SCENARIO or both --start and --goal"),
+            (Some(_), None, _) => {
+                bail!("--goal: missing (needed with --start when no SCENARIO is given)")
+            }
+            (None, Some(_), _) => {
+                bail!("--start: missing (needed with --goal when no SCENARIO is given)")
+            }
+        };
+        return Ok(Setup {
+            scenario: None,
+            vehicle: Vehicle::camry(),
+            start: s,
+            goal: g,
+            gear,
+            dt_secs: dt_default,
+        });
+    };
+    let sc = crate::files::scenario(path).with_context(|| format!("loading {}", path.display()))?;
+    let goal = match goal {
+        Some(g) => g,
+        None => sc
+            .spaces
+            .iter()
+            .find(|s| !s.occupied)
+            .map(|s| s.goal_pose(&sc.vehicle))
+            .with_context(|| format!("{}: every space is occupied; give --goal", path.display()))?,
+    };
+    Ok(Setup {
+        vehicle: sc.vehicle,
+        start: start.unwrap_or(sc.start),
+        goal,
+        gear,
+        dt_secs: sc.controller.dt_s,
+        scenario: Some(sc),
+    })
+}
+
+/// `x, y, theta_deg` for printing.
+pub fn show(p: Pose) -> String {
+    format!("({:.2}, {:.2}, {:.1} deg)", p.x, p.y, p.theta.to_degrees())
+}
