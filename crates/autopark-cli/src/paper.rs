@@ -615,7 +615,7 @@ fn fig23(sc: &Scenario, path: &Path) -> Result<String> {
         let _ = write!(
             nums,
             "{id}: {} gear changes, {:.2} m; ",
-            p.gear_changes(),
+            p.gear_runs(),
             p.length_m()
         );
     }

@@ -2,7 +2,7 @@
 
 use crate::plot::{bounds, draw_lot, init_font, size_for};
 use anyhow::{Context, Result};
-use autopark::manoeuvre::regions::{region_map, Grid, Region, RegionMap};
+use autopark::manoeuvre::regions::{region_map, Grid, RegionMap, StartRegion};
 use autopark::model::scenario::Scenario;
 use autopark::model::settings::Family;
 use plotters::prelude::*;
@@ -28,12 +28,12 @@ pub struct Args {
 }
 
 /// The paper's colours: region 1 green, 2 red, 3 yellow, 4 blue.
-fn colour(r: Region) -> RGBColor {
+fn colour(r: StartRegion) -> RGBColor {
     match r {
-        Region::Feasible => RGBColor(60, 170, 80),
-        Region::Collision => RGBColor(220, 70, 60),
-        Region::Curvature => RGBColor(240, 200, 60),
-        Region::TooClose => RGBColor(80, 120, 220),
+        StartRegion::Feasible => RGBColor(60, 170, 80),
+        StartRegion::Collision => RGBColor(220, 70, 60),
+        StartRegion::Curvature => RGBColor(240, 200, 60),
+        StartRegion::TooClose => RGBColor(80, 120, 220),
     }
 }
 
@@ -150,7 +150,7 @@ fn draw(
             .draw_series(
                 m.cells
                     .iter()
-                    .filter(|c| !only_feasible || c.region == Region::Feasible)
+                    .filter(|c| !only_feasible || c.region == StartRegion::Feasible)
                     .map(|c| {
                         Rectangle::new(
                             [

@@ -375,7 +375,7 @@ pub unsafe extern "C" fn autopark_hybrid_astar(
                 unsafe {
                     *out = p.path.length_m();
                     *out.add(1) = p.stats.elapsed_ms;
-                    *out.add(2) = p.path.gear_changes() as f64;
+                    *out.add(2) = p.path.gear_runs() as f64;
                 }
                 1
             }

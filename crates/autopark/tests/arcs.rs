@@ -36,7 +36,7 @@ fn arcs_enter_the_single_space_between_parked_cars() {
     assert!((end.position() - goal.position()).length() < 1e-6);
     println!(
         "gear changes {} length {:.2} moves {}",
-        path.gear_changes(),
+        path.gear_runs(),
         path.length_m(),
         planner.in_space_moves()
     );

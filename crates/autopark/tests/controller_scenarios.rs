@@ -193,7 +193,7 @@ fn multi_segment_path_stops_at_the_gear_change() {
     }
     .segment(&Pose::new(0.0, 0.0, 0.0), 0.05);
     let path = Path::new(vec![fwd, rev]);
-    assert_eq!(path.gear_changes(), 2);
+    assert_eq!(path.gear_runs(), 2);
     let r = track_path(
         &mut c,
         &v,

@@ -37,7 +37,7 @@ fn every_entry_of_a_forward_bay_is_one_forward_run_onto_the_goal() {
         }
         let goal = space.goal_pose(&sc.vehicle);
         for (start, path) in &c.entries {
-            assert_eq!(path.gear_changes(), 1, "{}", c.space);
+            assert_eq!(path.gear_runs(), 1, "{}", c.space);
             assert!(path.segments.iter().all(|s| s.gear == Gear::Forward));
             let s = path.start().unwrap();
             assert!((s.position() - start.position()).length() < 1e-9);

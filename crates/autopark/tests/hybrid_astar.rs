@@ -40,7 +40,7 @@ fn straight_ahead_in_a_corridor_is_the_straight_line() {
     .expect("plan");
     assert_eq!(p.stats.expansions, 1);
     assert!((p.path.length_m() - 12.0).abs() < 1e-9);
-    assert_eq!(p.path.gear_changes(), 1);
+    assert_eq!(p.path.gear_runs(), 1);
     // Half the corridor width less half the car's width, less the margin: 2 - 0.971 - 0.1.
     assert!((p.stats.min_clearance_m - (2.0 - 0.971 - 0.1)).abs() < 1e-9);
 }

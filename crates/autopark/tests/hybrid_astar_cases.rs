@@ -84,7 +84,7 @@ fn assert_parks(c: &TpcapCase, opts: &SolveOptions) -> Solved {
         "{}: {:.2} m, {} gear runs, {} expansions, {:.1} ms, final {:.4} m",
         c.name,
         path.length_m(),
-        path.gear_changes(),
+        path.gear_runs(),
         s.plan.stats.expansions,
         s.plan.stats.elapsed_ms,
         s.record.final_error_m
@@ -152,7 +152,7 @@ fn parallel_space_only_0_6_m_longer_than_the_car() {
     };
     let s = assert_parks(&c, &opts);
     assert!(
-        s.plan.path.gear_changes() >= 4,
+        s.plan.path.gear_runs() >= 4,
         "a space this short needs several moves"
     );
 }
@@ -180,7 +180,7 @@ fn start_facing_away_from_a_60_degree_bay() {
         &angled(60.0, Pose::new(6.0, 3.5, 0.0)),
         &SolveOptions::default(),
     );
-    assert!(s.plan.path.gear_changes() >= 2);
+    assert!(s.plan.path.gear_runs() >= 2);
 }
 
 #[test]

@@ -5,7 +5,7 @@ use autopark::kernel::{
     Kernel, KernelError, LotNet, ManoeuvreKind, MoveKind, Node, RouteLimits, Shape,
 };
 use autopark::manoeuvre::quintic::Quintic;
-use autopark::manoeuvre::regions::{world_for_space, Manoeuvre, Region};
+use autopark::manoeuvre::regions::{world_for_space, Manoeuvre, StartRegion};
 use autopark::model::scenario::Scenario;
 use autopark::model::vehicle::Pose;
 use glam::DVec2;
@@ -295,7 +295,7 @@ fn every_move_and_approach_rechecks_collision_free() {
                 let local = space.world_to_local(&sc.vehicle, step.end);
                 assert_eq!(
                     m.classify(DVec2::new(local.x, local.y)),
-                    Region::Feasible,
+                    StartRegion::Feasible,
                     "{}",
                     t.id
                 );

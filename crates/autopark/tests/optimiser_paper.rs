@@ -104,7 +104,7 @@ fn from_inside_region_one_the_plan_is_one_reverse_run() {
     let (start, _) = cache
         .entries
         .iter()
-        .find(|(_, p)| p.gear_changes() == 1)
+        .find(|(_, p)| p.gear_runs() == 1)
         .expect("a one-run start of S4");
     let routes = vec![RouteSpec {
         space: "S4".into(),

@@ -1,6 +1,6 @@
 //! Ready-for-parking regions of the shipped scenarios.
 
-use autopark::manoeuvre::regions::{region_map, Grid, Region};
+use autopark::manoeuvre::regions::{region_map, Grid, StartRegion};
 use autopark::model::scenario::Scenario;
 use autopark::model::settings::Family;
 
@@ -31,7 +31,11 @@ fn arcs_region_one_is_not_empty_between_parked_cars() {
     println!("arcs counts {c:?}");
     assert!(c[1] > 0, "region 1 must not be empty: {c:?}");
     // Every feasible cell is in the aisle, above the space.
-    for cell in map.cells.iter().filter(|c| c.region == Region::Feasible) {
+    for cell in map
+        .cells
+        .iter()
+        .filter(|c| c.region == StartRegion::Feasible)
+    {
         assert!(cell.local.y > 0.9);
     }
 }

@@ -96,7 +96,7 @@ fn shipped_cases_park_without_contact() {
         println!(
             "Case{n}: plan {:.2} m, {} gear runs, {} expansions, {:.1} ms; final {:.4} m {:.3} deg",
             path.length_m(),
-            path.gear_changes(),
+            path.gear_runs(),
             s.plan.stats.expansions,
             s.plan.stats.elapsed_ms,
             d,

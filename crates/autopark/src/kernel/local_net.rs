@@ -230,7 +230,7 @@ impl Route {
 
     /// N_g as docs/design.md §2 counts it (a term of Eq. 11): the number of maximal runs of one
     /// gear over the moves (T3 then T5 is reverse, forward: two).
-    pub fn gear_changes(&self) -> usize {
+    pub fn gear_runs(&self) -> usize {
         let changes = self
             .moves
             .windows(2)
@@ -560,7 +560,7 @@ mod tests {
         );
         // Each of the four reverses direction once: T3 (reverse) then T5 (forward), etc.,
         // two runs of one gear.
-        assert!(routes.iter().all(|r| r.gear_changes() == 2));
+        assert!(routes.iter().all(|r| r.gear_runs() == 2));
         // No single manoeuvre reaches P5 from P8 (it would be a pure row change).
         assert!(local
             .routes(&m0, Goal::Region(Region::READY), 1)

@@ -10,7 +10,7 @@ use super::aisle::{AisleError, AisleGrid, ROWS};
 use super::local_net::ManoeuvreKind;
 use crate::collision::World;
 use crate::manoeuvre::quintic::Quintic;
-use crate::manoeuvre::regions::{world_for_space, Grid, Manoeuvre, Region};
+use crate::manoeuvre::regions::{world_for_space, Grid, Manoeuvre, StartRegion};
 use crate::model::angle::wrap_pi;
 use crate::model::path::{Gear, Segment};
 use crate::model::scenario::Scenario;
@@ -522,7 +522,7 @@ fn ready_approaches(
                             )
                         })
                         .classify(DVec2::new(local.x, local.y))
-                        == Region::Feasible
+                        == StartRegion::Feasible
                 });
                 if feasible {
                     approaches.push(LotMove {

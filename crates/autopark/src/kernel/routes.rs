@@ -174,7 +174,7 @@ impl KernelRoutes {
                     c.entries
                         .iter()
                         .map(|e| {
-                            let cost = rs_len(pose, e.0) + 3.0 * e.1.gear_changes() as f64
+                            let cost = rs_len(pose, e.0) + 3.0 * e.1.gear_runs() as f64
                                 - 2.0 * clearance(e.0);
                             (cost, e)
                         })

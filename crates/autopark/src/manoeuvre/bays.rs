@@ -110,7 +110,7 @@ mod tests {
             );
             let world = World::default();
             let path = plan(&car, &Margins::ZERO, &world, &space, start).unwrap();
-            assert_eq!(path.gear_changes(), 1, "one reverse run");
+            assert_eq!(path.gear_runs(), 1, "one reverse run");
             let s = path.start().unwrap().to_local(&space.goal_pose(&car));
             assert!(
                 (s.x - start.x).abs() < 1e-9 && (s.y - start.y).abs() < 1e-9,
@@ -149,7 +149,7 @@ mod tests {
             );
             let world = World::default();
             let path = plan(&car, &Margins::ZERO, &world, &space, start).unwrap();
-            assert_eq!(path.gear_changes(), 1);
+            assert_eq!(path.gear_runs(), 1);
             assert_eq!(path.segments[0].gear, Gear::Forward);
             let want = space.local_to_world(&car, start);
             let got = path.start().unwrap();

@@ -18,9 +18,10 @@ use glam::DVec2;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-/// The paper's four regions.
+/// Which of the paper's four regions a start pose falls in (Fig. 6); region 1 is the
+/// ready-for-parking region. (The kernel's `Region` is a place P1-P9 of its 3 x 3 net.)
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-pub enum Region {
+pub enum StartRegion {
     /// Feasible: the manoeuvre parks the car (ready for parking).
     Feasible = 1,
     /// The swept footprint hits an (inflated) obstacle.
@@ -31,7 +32,7 @@ pub enum Region {
     TooClose = 4,
 }
 
-impl Region {
+impl StartRegion {
     /// The paper's number, 1-4.
     pub fn number(self) -> u8 {
         self as u8
@@ -91,7 +92,7 @@ pub struct Cell {
     /// Start position in the space's design frame.
     pub local: DVec2,
     /// Its region.
-    pub region: Region,
+    pub region: StartRegion,
 }
 
 /// The classified grid of one space for one family.
@@ -167,13 +168,13 @@ impl<'a> Manoeuvre<'a> {
     }
 
     /// Classifies a start position given in the space's design frame.
-    pub fn classify(&self, local: DVec2) -> Region {
-        self.try_from(local).err().unwrap_or(Region::Feasible)
+    pub fn classify(&self, local: DVec2) -> StartRegion {
+        self.try_from(local).err().unwrap_or(StartRegion::Feasible)
     }
 
     /// The manoeuvre from a start in the design frame (heading along the space), or the
     /// region that says why not.
-    pub fn try_from(&self, local: DVec2) -> Result<Path, Region> {
+    pub fn try_from(&self, local: DVec2) -> Result<Path, StartRegion> {
         let heading = self.space.approach_heading_local();
         let start = self
             .space
@@ -188,27 +189,27 @@ impl<'a> Manoeuvre<'a> {
                 self.space,
                 Pose::new(local.x, local.y, heading),
             ) {
-                Ok(_) if self.too_close(start) => Err(Region::TooClose),
+                Ok(_) if self.too_close(start) => Err(StartRegion::TooClose),
                 Ok(p) => Ok(p),
-                Err(ArcsFailure::Curvature) => Err(Region::Curvature),
-                Err(ArcsFailure::Collision) if self.too_close(start) => Err(Region::TooClose),
-                Err(ArcsFailure::Collision) => Err(Region::Collision),
+                Err(ArcsFailure::Curvature) => Err(StartRegion::Curvature),
+                Err(ArcsFailure::Collision) if self.too_close(start) => Err(StartRegion::TooClose),
+                Err(ArcsFailure::Collision) => Err(StartRegion::Collision),
             };
         }
         match self.family {
             Family::Quintic => {
                 if local.x <= 1e-3 {
-                    return Err(Region::Curvature);
+                    return Err(StartRegion::Curvature);
                 }
                 let q = Quintic {
                     x_e: local.x,
                     y_e: local.y,
                 };
                 if !q.is_feasible(self.vehicle.kappa_max()) {
-                    return Err(Region::Curvature);
+                    return Err(StartRegion::Curvature);
                 }
                 if self.too_close(start) {
-                    return Err(Region::TooClose);
+                    return Err(StartRegion::TooClose);
                 }
                 let goal = self.space.goal_pose(&self.vehicle);
                 let mut seg = q.segment(&goal, QUINTIC_SPACING_M);
@@ -221,27 +222,27 @@ impl<'a> Manoeuvre<'a> {
                 }
                 ValidityChecker::new(&self.vehicle, self.world, self.margins)
                     .check_segment(&seg, 0)
-                    .map_err(|_| Region::Collision)?;
+                    .map_err(|_| StartRegion::Collision)?;
                 Ok(Path::new(vec![seg]))
             }
             Family::Arcs => {
                 let Some(arcs) = &self.arcs else {
-                    return Err(Region::Curvature);
+                    return Err(StartRegion::Curvature);
                 };
                 match arcs.plan(self.world, start, self.space) {
                     Ok(p) => {
                         if self.too_close(start) {
-                            Err(Region::TooClose)
+                            Err(StartRegion::TooClose)
                         } else {
                             Ok(p)
                         }
                     }
-                    Err(ArcsFailure::Curvature) => Err(Region::Curvature),
+                    Err(ArcsFailure::Curvature) => Err(StartRegion::Curvature),
                     Err(ArcsFailure::Collision) => {
                         if self.too_close(start) {
-                            Err(Region::TooClose)
+                            Err(StartRegion::TooClose)
                         } else {
-                            Err(Region::Collision)
+                            Err(StartRegion::Collision)
                         }
                     }
                 }

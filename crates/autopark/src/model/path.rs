@@ -258,9 +258,9 @@ impl Path {
     /// let p0 = Pose::new(0.0, 0.0, 0.0);
     /// let seg = |g| Segment::line(p0, 1.0, g, 0.1);
     /// let path = Path::new(vec![seg(Gear::Reverse), seg(Gear::Reverse), seg(Gear::Forward), seg(Gear::Reverse)]);
-    /// assert_eq!(path.gear_changes(), 3);
+    /// assert_eq!(path.gear_runs(), 3);
     /// ```
-    pub fn gear_changes(&self) -> usize {
+    pub fn gear_runs(&self) -> usize {
         let mut runs = 0;
         let mut last = None;
         for s in &self.segments {

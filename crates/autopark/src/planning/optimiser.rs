@@ -426,7 +426,7 @@ impl<'a> Optimiser<'a> {
     pub fn objectives(&self, path: &Path) -> Objectives {
         Objectives {
             length_m: path.length_m(),
-            gear_changes: path.gear_changes(),
+            gear_changes: path.gear_runs(),
             steer_sum_rad: path.steer_sum_rad(&self.vehicle, STEER_SAMPLE_SPACING_M),
         }
     }
