@@ -5,7 +5,7 @@
 
 use autopark::collision::Margins;
 use autopark::io::tpcap_csv::parse;
-use autopark::planning::hybrid_astar::{plan, HybridOptions};
+use autopark::planning::hybrid_astar::{search, HybridOptions};
 use autopark::sim::tpcap::tpcap_vehicle;
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
@@ -35,7 +35,7 @@ fn bench(c: &mut Criterion) {
         group.bench_function(name, |b| {
             b.iter(|| {
                 black_box(
-                    plan(&local.world, &car, &margins, local.start, local.goal, &opts)
+                    search(&local.world, &car, &margins, local.start, local.goal, &opts)
                         .map(|p| p.stats.expansions),
                 )
             })
@@ -53,7 +53,7 @@ fn bench(c: &mut Criterion) {
                 group.bench_function("paper-single-space", |b| {
                     b.iter(|| {
                         black_box(
-                            plan(&world, &sc.vehicle, &sc.margins, sc.start, goal, &opts)
+                            search(&world, &sc.vehicle, &sc.margins, sc.start, goal, &opts)
                                 .map(|p| p.stats.expansions),
                         )
                     })

@@ -199,7 +199,7 @@ fn bench(c: &mut Criterion) {
     };
     let opt = Optimiser::new(&sc.vehicle, &sc.margins, &world, &caches);
     let t = Instant::now();
-    let once = pool.install(|| opt.plan(sc.start, &routes, &cfg));
+    let once = pool.install(|| opt.optimise(sc.start, &routes, &cfg));
     let total_ms = t.elapsed().as_secs_f64() * 1e3;
     if let Err(e) = &once {
         eprintln!("plan failed: {e}");
@@ -211,7 +211,9 @@ fn bench(c: &mut Criterion) {
         .warm_up_time(Duration::from_millis(200))
         .measurement_time(Duration::from_secs(5));
     g.bench_function("paper-lot, population 20, 50 generations, 1 thread", |b| {
-        b.iter(|| pool.install(|| black_box(opt.plan(sc.start, &routes, &cfg).map(|p| p.fitness))))
+        b.iter(|| {
+            pool.install(|| black_box(opt.optimise(sc.start, &routes, &cfg).map(|p| p.fitness)))
+        })
     });
     g.finish();
 }

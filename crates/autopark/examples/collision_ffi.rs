@@ -23,7 +23,7 @@ use autopark::collision::swept::CONTACT_TOLERANCE_M;
 use autopark::collision::{Margins, World};
 use autopark::model::scenario::Scenario;
 use autopark::model::vehicle::{Pose, Vehicle};
-use autopark::planning::hybrid_astar::{plan, HybridOptions};
+use autopark::planning::hybrid_astar::{search, HybridOptions};
 use std::cell::RefCell;
 use std::ffi::{c_char, c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -362,7 +362,7 @@ pub unsafe extern "C" fn autopark_hybrid_astar(
         };
         let goal = space.goal_pose(hd.vehicle());
         let opts = HybridOptions::default();
-        match plan(
+        match search(
             &hd.world,
             hd.vehicle(),
             hd.margins(),

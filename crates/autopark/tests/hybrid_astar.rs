@@ -4,7 +4,7 @@
 use autopark::collision::{Margins, Obstacle, ObstacleId, ObstacleKind, ValidityChecker, World};
 use autopark::geometry::Polygon;
 use autopark::model::vehicle::Pose;
-use autopark::planning::hybrid_astar::{plan, HybridOptions, PlanError};
+use autopark::planning::hybrid_astar::{search, HybridOptions, PlanError};
 use autopark::sim::tpcap::tpcap_vehicle;
 use glam::DVec2;
 
@@ -29,7 +29,7 @@ fn straight_ahead_in_a_corridor_is_the_straight_line() {
         obstacles: vec![wall(-5.0, -3.0, 20.0, -2.0), wall(-5.0, 2.0, 20.0, 3.0)],
     };
     let car = tpcap_vehicle();
-    let p = plan(
+    let p = search(
         &world,
         &car,
         &margins(),
@@ -54,7 +54,7 @@ fn a_wall_across_the_way_forces_a_longer_clear_path() {
     let car = tpcap_vehicle();
     let start = Pose::new(0.0, 0.0, 0.0);
     let goal = Pose::new(12.0, 0.0, 0.0);
-    let p = plan(
+    let p = search(
         &world,
         &car,
         &margins(),
@@ -107,7 +107,7 @@ fn a_walled_in_goal_is_exhausted_at_once() {
             wall(15.5, -3.0, 16.0, 3.0),
         ],
     };
-    let r = plan(
+    let r = search(
         &world,
         &tpcap_vehicle(),
         &margins(),
@@ -142,7 +142,7 @@ fn budgets_are_reported_with_their_counts() {
         max_expansions: 5,
         ..HybridOptions::default()
     };
-    let r = plan(&world, &car, &margins(), start, goal, &opts);
+    let r = search(&world, &car, &margins(), start, goal, &opts);
     assert!(
         matches!(r, Err(PlanError::ExpansionBudget { limit: 5, .. })),
         "{r:?}"
@@ -151,13 +151,13 @@ fn budgets_are_reported_with_their_counts() {
         max_time_s: 1e-9,
         ..HybridOptions::default()
     };
-    let r = plan(&world, &car, &margins(), start, goal, &opts);
+    let r = search(&world, &car, &margins(), start, goal, &opts);
     assert!(
         matches!(r, Err(PlanError::TimeBudget { expansions: 0, .. })),
         "{r:?}"
     );
     // With the default budget it is solved.
-    let p = plan(
+    let p = search(
         &world,
         &car,
         &margins(),
@@ -175,7 +175,7 @@ fn budgets_are_reported_with_their_counts() {
 fn the_search_is_deterministic() {
     let (world, start, goal) = hard_problem();
     let car = tpcap_vehicle();
-    let a = plan(
+    let a = search(
         &world,
         &car,
         &margins(),
@@ -184,7 +184,7 @@ fn the_search_is_deterministic() {
         &HybridOptions::default(),
     )
     .expect("a");
-    let b = plan(
+    let b = search(
         &world,
         &car,
         &margins(),
@@ -210,7 +210,7 @@ fn bad_inputs_are_typed_errors() {
         ..HybridOptions::default()
     };
     assert!(matches!(
-        plan(&world, &car, &m, start, goal, &bad),
+        search(&world, &car, &m, start, goal, &bad),
         Err(PlanError::InvalidOption {
             field: "xy_resolution_m",
             ..
@@ -221,7 +221,7 @@ fn bad_inputs_are_typed_errors() {
         ..HybridOptions::default()
     };
     assert!(matches!(
-        plan(&world, &car, &m, start, goal, &bad),
+        search(&world, &car, &m, start, goal, &bad),
         Err(PlanError::InvalidOption {
             field: "steer_fractions",
             ..
@@ -229,7 +229,7 @@ fn bad_inputs_are_typed_errors() {
     ));
     let o = HybridOptions::default();
     assert!(matches!(
-        plan(&world, &car, &m, Pose::new(0.0, -3.0, 0.0), goal, &o),
+        search(&world, &car, &m, Pose::new(0.0, -3.0, 0.0), goal, &o),
         Err(PlanError::PoseInCollision {
             which: "start",
             obstacle: Some(0),
@@ -237,12 +237,12 @@ fn bad_inputs_are_typed_errors() {
         })
     ));
     assert!(matches!(
-        plan(&world, &car, &m, start, Pose::new(f64::NAN, 0.0, 0.0), &o),
+        search(&world, &car, &m, start, Pose::new(f64::NAN, 0.0, 0.0), &o),
         Err(PlanError::NonFinitePose { which: "goal", .. })
     ));
     // 1e5 m apart at 0.3 m cells: about 1.1e11 cells.
     assert!(matches!(
-        plan(
+        search(
             &World::default(),
             &car,
             &m,

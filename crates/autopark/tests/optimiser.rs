@@ -39,7 +39,7 @@ fn plans_a_collision_free_path_to_a_free_space() {
     let routes = direct_routes(&sc);
     let t = std::time::Instant::now();
     let plan = opt
-        .plan(sc.start, &routes, &OptimiserConfig::from_scenario(&sc))
+        .optimise(sc.start, &routes, &OptimiserConfig::from_scenario(&sc))
         .unwrap();
     println!(
         "plan {} in {:?}: D {:.2} Ng {} phi {:.2} fitness {:.3}",

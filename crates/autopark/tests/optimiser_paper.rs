@@ -39,7 +39,7 @@ fn plan_with(
     let opt = Optimiser::new(&sc.vehicle, &sc.margins, &world, caches);
     let mut cfg = OptimiserConfig::from_scenario(sc);
     cfg.weights = weights;
-    let plan = opt.plan(start, routes, &cfg).unwrap();
+    let plan = opt.optimise(start, routes, &cfg).unwrap();
     // Every plan re-checks clear of every margin, without contact, within kappa_max.
     ValidityChecker::new(&sc.vehicle, &world, sc.margins)
         .check_path(&plan.path)

@@ -56,7 +56,7 @@ fn plan_from(start: Pose, seed: u64) -> Result<Plan, PlanError> {
     let world = sc.world();
     let mut cfg = OptimiserConfig::from_scenario(sc);
     cfg.seed = seed;
-    Optimiser::new(&sc.vehicle, &sc.margins, &world, caches()).plan(start, &routes, &cfg)
+    Optimiser::new(&sc.vehicle, &sc.margins, &world, caches()).optimise(start, &routes, &cfg)
 }
 
 /// Largest |d theta / ds| between samples `step` apart along every segment.

@@ -193,14 +193,14 @@ impl KernelRoutes {
                 .filter(|(_, (_, m))| checker.check_path(m).is_ok())
                 .take(CONNECT_ENTRIES_PER_SPACE);
             for (_, (entry, manoeuvre)) in usable {
-                if let Ok(p) = hybrid_astar::plan(world, v, &margins, pose, *entry, &entry_opts) {
+                if let Ok(p) = hybrid_astar::search(world, v, &margins, pose, *entry, &entry_opts) {
                     found = Some((ConnectEnd::Ready, p.path, Some(manoeuvre.clone())));
                     break;
                 }
             }
             if found.is_none() {
                 let goal = space.goal_pose(v);
-                if let Ok(p) = hybrid_astar::plan(world, v, &margins, pose, goal, &goal_opts) {
+                if let Ok(p) = hybrid_astar::search(world, v, &margins, pose, goal, &goal_opts) {
                     found = Some((ConnectEnd::Parked, p.path, None));
                 }
             }

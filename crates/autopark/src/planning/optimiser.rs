@@ -432,7 +432,7 @@ impl<'a> Optimiser<'a> {
     }
 
     /// Runs the GA from `start` over `routes`.
-    pub fn plan(
+    pub fn optimise(
         &self,
         start: Pose,
         routes: &[RouteSpec],

@@ -35,7 +35,7 @@ pub fn plan(
         ConnectScope::Unreachable,
     ));
     let opt = Optimiser::new(&scenario.vehicle, &scenario.margins, world, caches);
-    match opt.plan(pose, &routes, cfg) {
+    match opt.optimise(pose, &routes, cfg) {
         Ok(p) => (routes, Ok(p)),
         Err(e) => {
             let connected =
@@ -43,7 +43,7 @@ pub fn plan(
             if connected.is_empty() {
                 (routes, Err(e))
             } else {
-                let p = opt.plan(pose, &connected, cfg);
+                let p = opt.optimise(pose, &connected, cfg);
                 (connected, p)
             }
         }

@@ -290,7 +290,7 @@ fn plan_with_fallbacks(
         if failed.iter().any(|(f, _)| *f == m) {
             continue;
         }
-        match hybrid_astar::plan(
+        match hybrid_astar::search(
             &local.world,
             vehicle,
             &m,

@@ -20,7 +20,7 @@
 //!
 //! A goal squeezed between obstacles (a parallel space little longer than the car) is
 //! hard to reach with primitives longer than the room to move. So before the search,
-//! [`plan`] drives out of the goal the way a driver would (full-lock moves alternating
+//! [`search`] drives out of the goal the way a driver would (full-lock moves alternating
 //! gears, each as long as the margins allow) until the car is clear; the analytic
 //! expansion then also tries the ends of these escapes, and a plan through one ends
 //! with the escape driven backwards.
@@ -39,7 +39,7 @@ pub mod options;
 pub mod search;
 
 pub use options::{HybridOptions, MAX_GRID_CELLS};
-pub use search::plan;
+pub use search::search;
 
 use crate::model::path::Path;
 use crate::model::vehicle::Pose;

@@ -59,18 +59,18 @@ impl Ord for QItem {
 ///
 /// ```
 /// use autopark::collision::{Margins, World};
-/// use autopark::planning::hybrid_astar::{plan, HybridOptions};
+/// use autopark::planning::hybrid_astar::{search, HybridOptions};
 /// use autopark::model::vehicle::{Pose, Vehicle};
 /// let car = Vehicle::camry();
 /// // Open ground: the analytic expansion from the start solves it at once.
 /// let goal = Pose::new(10.0, 3.0, 0.0);
-/// let p = plan(&World::default(), &car, &Margins::uniform(0.1), Pose::default(), goal,
+/// let p = search(&World::default(), &car, &Margins::uniform(0.1), Pose::default(), goal,
 ///              &HybridOptions::default()).unwrap();
 /// let end = p.path.end().unwrap();
 /// assert!((end.x - 10.0).abs() < 1e-9 && (end.y - 3.0).abs() < 1e-9);
 /// assert_eq!(p.stats.expansions, 1);
 /// ```
-pub fn plan(
+pub fn search(
     world: &World,
     vehicle: &Vehicle,
     margins: &Margins,
