@@ -46,12 +46,26 @@ pub fn parse_pose(s: &str) -> Result<Pose, String> {
             .filter(|v| v.is_finite())
             .ok_or_else(|| format!("{name} `{v}` is not a finite number"))
     };
+    let coordinate = |name: &str, v: &str| -> Result<f64, String> {
+        let c = num(name, v)?;
+        if c.abs() > MAX_COORDINATE_M {
+            return Err(format!(
+                "{name} `{v}`: must be within {MAX_COORDINATE_M} m of the origin"
+            ));
+        }
+        Ok(c)
+    };
     Ok(Pose::new(
-        num("x", x)?,
-        num("y", y)?,
+        coordinate("x", x)?,
+        coordinate("y", y)?,
         num("theta_deg", t)?.to_radians(),
     ))
 }
+
+/// Largest |x| or |y| of a pose given on the command line, metres: a goal-seeking run
+/// crosses at most a few hundred metres, and beyond 10^6 m the squared distances the
+/// controller forms lose the millimetres a parking manoeuvre needs.
+pub const MAX_COORDINATE_M: f64 = 1.0e6;
 
 /// What a goal-seeking command drives: from where, to where, with which car.
 pub struct Setup {

@@ -11,7 +11,7 @@
 
 use crate::common::{setup, show, GoalArgs, Setup};
 use crate::plot::{car_outline, draw_lot, init_font, pe, size_long, view_bounds};
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use autopark::collision::Margins;
 use autopark::control::{seek_goal, DriveOptions, Run, StepRecord, TwoStageController};
 use autopark::model::path::Gear;
@@ -308,6 +308,14 @@ pub fn run(args: Args) -> Result<()> {
     let setup = setup(g.scenario.as_deref(), g.start, g.goal, g.reverse, None)?;
     let mut ctrl = crate::files::controller(g.controller.as_deref(), setup.scenario.as_ref())?;
     let run = drive_run(&mut ctrl, &setup)?;
+    // A result that is not a number is an error, not a figure: nothing is written.
+    if !(run.final_distance_m.is_finite() && run.objective_e.is_finite()) {
+        bail!(
+            "the run's final error {} m and E {} are not finite numbers",
+            run.final_distance_m,
+            run.objective_e
+        );
+    }
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating {}", args.out.display()))?;
     let csv_path = args.out.join("trajectory.csv");

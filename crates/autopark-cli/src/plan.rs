@@ -9,7 +9,7 @@ use autopark::manoeuvre::cache::space_caches;
 use autopark::model::lot_state::LotState;
 use autopark::model::path::Gear;
 use autopark::model::scenario::Scenario;
-use autopark::planning::optimiser::{GenerationRecord, OptimiserConfig, Plan};
+use autopark::planning::optimiser::{GenerationRecord, OptimiserConfig, Plan, MAX_GA_EVALUATIONS};
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -105,6 +105,14 @@ fn config(args: &Args, sc: &Scenario) -> Result<OptimiserConfig> {
     }
     if cfg.generations < 1 {
         bail!("--generations {}: must be at least 1", cfg.generations);
+    }
+    let evaluations = cfg.population.saturating_mul(cfg.generations);
+    if evaluations > MAX_GA_EVALUATIONS {
+        bail!(
+            "--population {} x --generations {} = {evaluations} evaluations: must be at most {MAX_GA_EVALUATIONS}",
+            cfg.population,
+            cfg.generations
+        );
     }
     Ok(cfg)
 }

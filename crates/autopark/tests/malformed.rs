@@ -102,6 +102,14 @@ fn scenario_files() {
                 &["field `spaces[1].id`", "unique"],
             ),
             ("empty.toml", &[line, "missing field `start`"]),
+            (
+                "ga-budget.toml",
+                &[
+                    "field `planner.generations`",
+                    "100000000000",
+                    "at most 1000000",
+                ],
+            ),
             ("event-nan-time.toml", &["field `events[0].at_s`", "NaN"]),
             (
                 "event-negative-time.toml",

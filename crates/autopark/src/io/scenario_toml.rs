@@ -9,6 +9,7 @@ use crate::model::scenario::{Event, EventKind, Scenario, ScenarioError, KERB_ROO
 use crate::model::settings::{ControllerSettings, PlannerSettings};
 use crate::model::space::{Entry, Side, Space, SpaceKind};
 use crate::model::vehicle::{Pose, Vehicle};
+use crate::planning::optimiser::MAX_GA_EVALUATIONS;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
@@ -350,6 +351,19 @@ impl Check<'_> {
                 "planner.generations".into(),
                 raw.planner.generations.to_string(),
                 "must be at least 1",
+            ));
+        }
+        let evaluations = raw
+            .planner
+            .population
+            .saturating_mul(raw.planner.generations);
+        if evaluations > MAX_GA_EVALUATIONS {
+            return Err(self.bad(
+                "planner.generations".into(),
+                raw.planner.generations.to_string(),
+                &format!(
+                    "population x generations = {evaluations} must be at most {MAX_GA_EVALUATIONS}"
+                ),
             ));
         }
         for (i, w) in raw.planner.weights.iter().enumerate() {

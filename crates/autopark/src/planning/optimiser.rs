@@ -23,6 +23,11 @@ use genetic::{
 };
 use serde::{Deserialize, Serialize};
 
+/// Most chromosome evaluations (population x generations) one plan may ask for: about
+/// 6.5 us each on the paper's lot (the plan benchmark), so 10^6 take some seconds; the
+/// paper's GA asks for 20 x 50 = 1000.
+pub const MAX_GA_EVALUATIONS: usize = 1_000_000;
+
 /// Spacing of the steering samples of Eq. 11's third term, metres.
 pub const STEER_SAMPLE_SPACING_M: f64 = 0.5;
 /// Bits per waypoint coordinate.

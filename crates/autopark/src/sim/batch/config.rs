@@ -3,6 +3,10 @@
 use crate::sim::faults::Noise;
 use serde::{Deserialize, Serialize};
 
+/// Most runs a batch takes: at about 37 runs a second on two cores, 10^7 runs take three
+/// days; far more is a typo, not an experiment.
+pub const MAX_RUNS: usize = 10_000_000;
+
 /// Why a batch cannot start.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum BatchError {
@@ -93,6 +97,13 @@ impl Default for BatchConfig {
 impl BatchConfig {
     /// Checks the ranges, naming the field and the value that breaks them.
     pub fn validate(&self) -> Result<(), BatchError> {
+        if self.runs > MAX_RUNS {
+            return Err(bad(
+                "runs",
+                self.runs,
+                &format!("must be at most {MAX_RUNS} (about three days of runs on two cores)"),
+            ));
+        }
         if self.runs == 0 {
             return Err(bad("runs", self.runs, "must be at least 1"));
         }

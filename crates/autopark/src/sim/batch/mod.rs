@@ -19,7 +19,7 @@ mod variation;
 
 pub use crate::io::batch_row::BatchRow;
 pub use cache_store::CacheStore;
-pub use config::{BatchConfig, BatchError, CacheStrategy};
+pub use config::{BatchConfig, BatchError, CacheStrategy, MAX_RUNS};
 pub use summary::{percentile, reason_class, summarise, wilson_95, BatchSummary, Percentiles};
 pub use variation::{
     apply, event_for, random_start, run_seed, variation, Variation, EVENT_CLEARANCE_M,
@@ -115,7 +115,9 @@ pub fn run_batch(
     let store = CacheStore::new(base, cfg.cache);
     let kernel = Kernel::new(base).ok();
     let chunk = 64 * rayon::current_num_threads().max(1);
-    let mut rows = Vec::with_capacity(cfg.runs);
+    // Grown chunk by chunk: a batch cut short by its time limit never holds room for
+    // every run it was asked for.
+    let mut rows = Vec::new();
     let mut next = 0usize;
     while next < cfg.runs {
         if cfg

@@ -1,0 +1,80 @@
+//! Inputs past a documented bound (README, "Limits") are refused at once with an error
+//! naming the argument, the value and the rule; exit status 1 or 2, no panic or abort, and
+//! no output folder left behind.
+
+mod common;
+use common::{autopark, fails_naming, repo, tmp};
+
+fn refused(args: &[&str], out: &std::path::Path, needles: &[&str]) {
+    let o = autopark(args);
+    let code = o.status.code();
+    assert!(
+        matches!(code, Some(1) | Some(2)),
+        "exit status {code:?} (a signal, or success): {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    for n in needles {
+        fails_naming(&o, n);
+    }
+    assert!(!out.exists(), "{} was written", out.display());
+}
+
+#[test]
+fn a_billion_batch_runs_are_refused() {
+    let out = tmp("cli_limits_batch");
+    let lot = repo("scenarios/paper-lot.toml");
+    refused(
+        &[
+            "batch",
+            lot.to_str().unwrap(),
+            "--runs",
+            "1000000000",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &out,
+        &["--runs", "1000000000", "at most 10000000"],
+    );
+}
+
+#[test]
+fn a_goal_beyond_the_coordinate_bound_is_refused() {
+    let out = tmp("cli_limits_drive");
+    refused(
+        &[
+            "drive",
+            "--start",
+            "0,0,0",
+            "--goal",
+            "1e308,0,0",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &out,
+        &["--goal", "1e308", "within 1000000 m"],
+    );
+}
+
+#[test]
+fn a_ga_past_its_evaluation_budget_is_refused() {
+    let out = tmp("cli_limits_plan");
+    let lot = repo("scenarios/paper-lot.toml");
+    refused(
+        &[
+            "plan",
+            lot.to_str().unwrap(),
+            "--population",
+            "100000",
+            "--generations",
+            "1000000",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &out,
+        &[
+            "--population 100000",
+            "--generations 1000000",
+            "at most 1000000",
+        ],
+    );
+}
