@@ -44,6 +44,10 @@ use crate::rule_block::RuleBlock;
 use crate::variable::{InputVariable, OutputVariable};
 use std::fmt::Write;
 
+mod lexer;
+
+use lexer::{lex, Tok, P};
+
 /// Writes an engine as FCL text.
 pub fn to_fcl(e: &Engine) -> String {
     let mut s = String::new();
@@ -129,176 +133,12 @@ fn write_terms(s: &mut String, terms: &[Term]) {
     }
 }
 
-#[derive(Debug, Clone, PartialEq)]
-enum Tok {
-    Word(String),
-    Num(f64, String),
-    Sym(&'static str),
-}
-
-impl Tok {
-    fn show(&self) -> String {
-        match self {
-            Tok::Word(w) => w.clone(),
-            Tok::Num(_, raw) => raw.clone(),
-            Tok::Sym(s) => s.to_string(),
-        }
-    }
-}
-
 fn perr(line: usize, message: String) -> FuzzyError {
     FuzzyError::Parse { line, message }
 }
 
-fn lex(text: &str) -> Result<Vec<(Tok, usize)>> {
-    let chars: Vec<char> = text.chars().collect();
-    let mut out = Vec::new();
-    let (mut i, mut line) = (0usize, 1usize);
-    let at = |k: usize| chars.get(k).copied().unwrap_or('\0');
-    while i < chars.len() {
-        let c = at(i);
-        if c == '\n' {
-            line += 1;
-            i += 1;
-        } else if c.is_whitespace() {
-            i += 1;
-        } else if c == '(' && at(i + 1) == '*' {
-            let start = line;
-            i += 2;
-            loop {
-                if i >= chars.len() {
-                    return Err(perr(start, "comment `(*` is never closed".into()));
-                }
-                if at(i) == '*' && at(i + 1) == ')' {
-                    i += 2;
-                    break;
-                }
-                if at(i) == '\n' {
-                    line += 1;
-                }
-                i += 1;
-            }
-        } else if c == '/' && at(i + 1) == '/' {
-            while i < chars.len() && at(i) != '\n' {
-                i += 1;
-            }
-        } else if c.is_ascii_digit()
-            || ((c == '-' || c == '+' || c == '.')
-                && (at(i + 1).is_ascii_digit() || at(i + 1) == '.')
-                && !(c == '.' && at(i + 1) == '.'))
-        {
-            let start = i;
-            i += 1;
-            while i < chars.len() {
-                let d = at(i);
-                let exp_sign = (d == '-' || d == '+') && matches!(at(i - 1), 'e' | 'E');
-                if d.is_ascii_digit()
-                    || d == 'e'
-                    || d == 'E'
-                    || exp_sign
-                    || (d == '.' && at(i + 1) != '.')
-                {
-                    i += 1;
-                } else {
-                    break;
-                }
-            }
-            let raw: String = chars[start..i].iter().collect();
-            let v = raw
-                .parse::<f64>()
-                .map_err(|_| perr(line, format!("`{raw}` is not a number")))?;
-            out.push((Tok::Num(v, raw), line));
-        } else if c.is_ascii_alphabetic() || c == '_' {
-            let start = i;
-            while i < chars.len() && (at(i).is_ascii_alphanumeric() || at(i) == '_') {
-                i += 1;
-            }
-            out.push((Tok::Word(chars[start..i].iter().collect()), line));
-        } else {
-            let sym = match (c, at(i + 1)) {
-                (':', '=') => ":=",
-                ('.', '.') => "..",
-                (':', _) => ":",
-                (';', _) => ";",
-                ('(', _) => "(",
-                (')', _) => ")",
-                (',', _) => ",",
-                _ => return Err(perr(line, format!("unexpected character `{c}`"))),
-            };
-            i += sym.len();
-            out.push((Tok::Sym(sym), line));
-        }
-    }
-    Ok(out)
-}
-
-struct P {
-    toks: Vec<(Tok, usize)>,
-    pos: usize,
-}
-
+/// The grammar pieces that several sections share, on top of the token cursor.
 impl P {
-    fn line(&self) -> usize {
-        self.toks
-            .get(self.pos)
-            .or_else(|| self.toks.last())
-            .map_or(1, |t| t.1)
-    }
-
-    fn peek(&self) -> Option<&Tok> {
-        self.toks.get(self.pos).map(|t| &t.0)
-    }
-
-    fn peek_kw(&self, kw: &str) -> bool {
-        matches!(self.peek(), Some(Tok::Word(w)) if w.eq_ignore_ascii_case(kw))
-    }
-
-    fn next(&mut self, what: &str) -> Result<Tok> {
-        let line = self.line();
-        let t = self
-            .toks
-            .get(self.pos)
-            .map(|t| t.0.clone())
-            .ok_or_else(|| perr(line, format!("expected {what}, found end of file")))?;
-        self.pos += 1;
-        Ok(t)
-    }
-
-    fn word(&mut self, what: &str) -> Result<String> {
-        let line = self.line();
-        match self.next(what)? {
-            Tok::Word(w) => Ok(w),
-            t => Err(perr(line, format!("expected {what}, found `{}`", t.show()))),
-        }
-    }
-
-    fn number(&mut self, what: &str) -> Result<f64> {
-        let line = self.line();
-        match self.next(what)? {
-            Tok::Num(v, _) => Ok(v),
-            t => Err(perr(line, format!("expected {what}, found `{}`", t.show()))),
-        }
-    }
-
-    fn kw(&mut self, kw: &str) -> Result<()> {
-        let line = self.line();
-        let t = self.next(&format!("`{kw}`"))?;
-        match &t {
-            Tok::Word(w) if w.eq_ignore_ascii_case(kw) => Ok(()),
-            _ => Err(perr(line, format!("expected `{kw}`, found `{}`", t.show()))),
-        }
-    }
-
-    fn sym(&mut self, s: &'static str) -> Result<()> {
-        let line = self.line();
-        let t = self.next(&format!("`{s}`"))?;
-        if t == Tok::Sym(s) {
-            Ok(())
-        } else {
-            Err(perr(line, format!("expected `{s}`, found `{}`", t.show())))
-        }
-    }
-
     /// `( lo .. hi ) ;` after `RANGE :=`.
     fn range(&mut self) -> Result<(f64, f64)> {
         let line = self.line();
@@ -429,6 +269,33 @@ struct Var {
     accu: Option<SNorm>,
 }
 
+impl Var {
+    fn new(name: String, line: usize) -> Self {
+        Var {
+            name,
+            line,
+            range: None,
+            terms: Vec::new(),
+            method: Defuzzifier::Centroid,
+            default: 0.0,
+            accu: None,
+        }
+    }
+}
+
+/// What the sections of a function block declare, gathered in one pass. Rules
+/// are parsed only once every section has been read: they need finished
+/// variables, and a FUZZIFY or DEFUZZIFY may follow the RULEBLOCK that uses it.
+#[derive(Default)]
+struct Declared {
+    ins: Vec<Var>,
+    outs: Vec<Var>,
+    /// (line, block index, tokens of the rule)
+    rules: Vec<(usize, usize, String)>,
+    blocks: Vec<RuleBlock>,
+    block_accu: Vec<SNorm>,
+}
+
 /// Reads an engine from FCL text. Errors name the 1-based line and the token.
 ///
 /// ```
@@ -453,177 +320,240 @@ pub fn from_fcl(text: &str) -> Result<Engine> {
     } else {
         String::new()
     };
-    let mut ins: Vec<Var> = Vec::new();
-    let mut outs: Vec<Var> = Vec::new();
-    // (line, block index, tokens of the rule)
-    let mut rules: Vec<(usize, usize, String)> = Vec::new();
-    let mut blocks: Vec<RuleBlock> = Vec::new();
-    let mut block_accu: Vec<SNorm> = Vec::new();
-    let new_var = |name: String, line: usize| Var {
-        name,
-        line,
-        range: None,
-        terms: Vec::new(),
-        method: Defuzzifier::Centroid,
-        default: 0.0,
-        accu: None,
-    };
-    loop {
-        let line = p.line();
-        let head = p.word("a section keyword")?.to_ascii_uppercase();
-        match head.as_str() {
-            "END_FUNCTION_BLOCK" => break,
-            "VAR_INPUT" | "VAR_OUTPUT" => {
-                while !p.peek_kw("END_VAR") {
-                    let l = p.line();
-                    let n = p.word("a variable name")?;
-                    p.sym(":")?;
-                    let ty = p.word("a type")?;
-                    if !ty.eq_ignore_ascii_case("REAL") {
-                        return Err(perr(l, format!("variable `{n}` has type `{ty}`, expected REAL")));
-                    }
-                    p.sym(";")?;
-                    let list = if head == "VAR_INPUT" { &mut ins } else { &mut outs };
-                    list.push(new_var(n, l));
-                }
-                p.kw("END_VAR")?;
-            }
-            "FUZZIFY" | "DEFUZZIFY" => {
-                let n = p.word("a variable name")?;
-                let list = if head == "FUZZIFY" { &mut ins } else { &mut outs };
-                let Some(v) = list.iter_mut().find(|v| v.name == n) else {
-                    return Err(perr(
-                        line,
-                        format!("{head} `{n}`: no such {} variable", if head == "FUZZIFY" { "input" } else { "output" }),
-                    ));
-                };
-                v.line = line;
-                let end = if head == "FUZZIFY" { "END_FUZZIFY" } else { "END_DEFUZZIFY" };
-                loop {
-                    let l = p.line();
-                    let item = p.word(&format!("TERM, RANGE or {end}"))?.to_ascii_uppercase();
-                    match item.as_str() {
-                        x if x == end => break,
-                        "TERM" => v.terms.push(p.term()?),
-                        "RANGE" => {
-                            p.sym(":=")?;
-                            v.range = Some(p.range()?);
-                        }
-                        "METHOD" if head == "DEFUZZIFY" => {
-                            p.sym(":")?;
-                            let m = p.word("a method")?;
-                            if m.eq_ignore_ascii_case("COGS") {
-                                return Err(perr(l, "METHOD `COGS` needs singleton terms, which are not supported".into()));
-                            }
-                            v.method = Defuzzifier::from_fcl_name(&m)
-                                .ok_or_else(|| perr(l, format!("unsupported METHOD `{m}` (COG, COA, LM, RM, MM)")))?;
-                            p.sym(";")?;
-                        }
-                        "DEFAULT" if head == "DEFUZZIFY" => {
-                            p.sym(":=")?;
-                            if p.peek_kw("NC") {
-                                return Err(perr(l, "DEFAULT := NC is not supported (give a number)".into()));
-                            }
-                            v.default = p.number("a default value")?;
-                            p.sym(";")?;
-                        }
-                        "ACCU" if head == "DEFUZZIFY" => {
-                            p.sym(":")?;
-                            let a = p.word("an accumulation method")?;
-                            v.accu = Some(SNorm::from_fcl_name(&a).ok_or_else(|| perr(l, format!("unsupported ACCU `{a}`")))?);
-                            p.sym(";")?;
-                        }
-                        _ => return Err(perr(l, format!("unexpected `{item}` in {head} `{n}`"))),
-                    }
-                }
-            }
-            "RULEBLOCK" => {
-                let n = p.word("a rule block name")?;
-                let mut b = RuleBlock::mamdani(n.clone(), Vec::new());
-                b.conjunction = None;
-                b.disjunction = None;
-                let mut accu = SNorm::Maximum;
-                let k = blocks.len();
-                loop {
-                    let l = p.line();
-                    let item = p.word("AND, OR, ACT, ACCU, RULE or END_RULEBLOCK")?.to_ascii_uppercase();
-                    match item.as_str() {
-                        "END_RULEBLOCK" => break,
-                        "AND" | "OR" | "ACT" | "ACCU" => {
-                            p.sym(":")?;
-                            let op = p.word("an operator")?;
-                            let bad = || perr(l, format!("unsupported {item} operator `{op}`"));
-                            match item.as_str() {
-                                "AND" => b.conjunction = Some(TNorm::from_fcl_name(&op).ok_or_else(bad)?),
-                                "OR" => b.disjunction = Some(SNorm::from_fcl_name(&op).ok_or_else(bad)?),
-                                "ACT" => b.implication = TNorm::from_fcl_name(&op).ok_or_else(bad)?,
-                                _ => accu = SNorm::from_fcl_name(&op).ok_or_else(bad)?,
-                            }
-                            p.sym(";")?;
-                        }
-                        "RULE" => {
-                            let _label = p.next("a rule number")?;
-                            p.sym(":")?;
-                            let mut words = Vec::new();
-                            loop {
-                                match p.next("`;` ending the rule")? {
-                                    Tok::Sym(";") => break,
-                                    t => words.push(t.show()),
-                                }
-                            }
-                            rules.push((l, k, words.join(" ")));
-                        }
-                        _ => return Err(perr(l, format!("unexpected `{item}` in RULEBLOCK `{n}`"))),
-                    }
-                }
-                blocks.push(b);
-                block_accu.push(accu);
-            }
-            _ => return Err(perr(line, format!("unexpected `{head}` (expected VAR_INPUT, VAR_OUTPUT, FUZZIFY, DEFUZZIFY, RULEBLOCK or END_FUNCTION_BLOCK)"))),
-        }
-    }
+    let Declared {
+        ins,
+        outs,
+        rules,
+        mut blocks,
+        block_accu,
+    } = read_sections(&mut p)?;
     if let Some(t) = p.peek() {
         return Err(perr(
             p.line(),
             format!("unexpected `{}` after END_FUNCTION_BLOCK", t.show()),
         ));
     }
-    let range_of = |v: &Var| -> Result<(f64, f64)> {
-        if let Some(r) = v.range {
-            return Ok(r);
+    let inputs = input_variables(&ins)?;
+    let mut outputs = output_variables(&outs)?;
+    attach_rules(
+        rules,
+        &mut blocks,
+        &block_accu,
+        &outs,
+        &inputs,
+        &mut outputs,
+    )?;
+    let last = p.toks.last().map_or(1, |t| t.1);
+    Engine::new(name, inputs, outputs, blocks).map_err(|e| perr(last, e.to_string()))
+}
+
+/// The sections up to and including `END_FUNCTION_BLOCK`, in any order.
+fn read_sections(p: &mut P) -> Result<Declared> {
+    let mut d = Declared::default();
+    loop {
+        let line = p.line();
+        let head = p.word("a section keyword")?.to_ascii_uppercase();
+        match head.as_str() {
+            "END_FUNCTION_BLOCK" => break,
+            "VAR_INPUT" => read_var_decls(p, &mut d.ins)?,
+            "VAR_OUTPUT" => read_var_decls(p, &mut d.outs)?,
+            "FUZZIFY" => read_fuzzify(p, &head, line, &mut d.ins)?,
+            "DEFUZZIFY" => read_fuzzify(p, &head, line, &mut d.outs)?,
+            "RULEBLOCK" => read_rule_block(p, &mut d)?,
+            _ => return Err(perr(line, format!("unexpected `{head}` (expected VAR_INPUT, VAR_OUTPUT, FUZZIFY, DEFUZZIFY, RULEBLOCK or END_FUNCTION_BLOCK)"))),
         }
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for t in &v.terms {
-            t.membership.for_each_kink(|k| {
-                lo = lo.min(k);
-                hi = hi.max(k);
-            });
-            if let Membership::Gaussian { mean, sigma } = t.membership {
-                lo = lo.min(mean - 3.0 * sigma);
-                hi = hi.max(mean + 3.0 * sigma);
-            }
+    }
+    Ok(d)
+}
+
+/// `name : REAL ;` lines up to `END_VAR`, after `VAR_INPUT` or `VAR_OUTPUT`.
+fn read_var_decls(p: &mut P, list: &mut Vec<Var>) -> Result<()> {
+    while !p.peek_kw("END_VAR") {
+        let l = p.line();
+        let n = p.word("a variable name")?;
+        p.sym(":")?;
+        let ty = p.word("a type")?;
+        if !ty.eq_ignore_ascii_case("REAL") {
+            return Err(perr(
+                l,
+                format!("variable `{n}` has type `{ty}`, expected REAL"),
+            ));
         }
-        if lo < hi {
-            Ok((lo, hi))
-        } else {
-            Err(perr(
-                v.line,
-                format!(
-                    "variable `{}` has no RANGE and its terms do not give one",
-                    v.name
-                ),
-            ))
-        }
+        p.sym(";")?;
+        list.push(Var::new(n, l));
+    }
+    p.kw("END_VAR")
+}
+
+/// A `FUZZIFY` or `DEFUZZIFY` section (`head`, on `line`), which fills in a
+/// variable already declared in `list`; the two share TERM and RANGE, and only
+/// DEFUZZIFY takes METHOD, DEFAULT and ACCU.
+fn read_fuzzify(p: &mut P, head: &str, line: usize, list: &mut [Var]) -> Result<()> {
+    let n = p.word("a variable name")?;
+    let Some(v) = list.iter_mut().find(|v| v.name == n) else {
+        return Err(perr(
+            line,
+            format!(
+                "{head} `{n}`: no such {} variable",
+                if head == "FUZZIFY" { "input" } else { "output" }
+            ),
+        ));
     };
+    v.line = line;
+    let end = if head == "FUZZIFY" {
+        "END_FUZZIFY"
+    } else {
+        "END_DEFUZZIFY"
+    };
+    loop {
+        let l = p.line();
+        let item = p
+            .word(&format!("TERM, RANGE or {end}"))?
+            .to_ascii_uppercase();
+        match item.as_str() {
+            x if x == end => break,
+            "TERM" => v.terms.push(p.term()?),
+            "RANGE" => {
+                p.sym(":=")?;
+                v.range = Some(p.range()?);
+            }
+            "METHOD" if head == "DEFUZZIFY" => {
+                p.sym(":")?;
+                let m = p.word("a method")?;
+                if m.eq_ignore_ascii_case("COGS") {
+                    return Err(perr(
+                        l,
+                        "METHOD `COGS` needs singleton terms, which are not supported".into(),
+                    ));
+                }
+                v.method = Defuzzifier::from_fcl_name(&m).ok_or_else(|| {
+                    perr(
+                        l,
+                        format!("unsupported METHOD `{m}` (COG, COA, LM, RM, MM)"),
+                    )
+                })?;
+                p.sym(";")?;
+            }
+            "DEFAULT" if head == "DEFUZZIFY" => {
+                p.sym(":=")?;
+                if p.peek_kw("NC") {
+                    return Err(perr(
+                        l,
+                        "DEFAULT := NC is not supported (give a number)".into(),
+                    ));
+                }
+                v.default = p.number("a default value")?;
+                p.sym(";")?;
+            }
+            "ACCU" if head == "DEFUZZIFY" => {
+                p.sym(":")?;
+                let a = p.word("an accumulation method")?;
+                v.accu = Some(
+                    SNorm::from_fcl_name(&a)
+                        .ok_or_else(|| perr(l, format!("unsupported ACCU `{a}`")))?,
+                );
+                p.sym(";")?;
+            }
+            _ => return Err(perr(l, format!("unexpected `{item}` in {head} `{n}`"))),
+        }
+    }
+    Ok(())
+}
+
+/// A `RULEBLOCK` section after its keyword. The rules' texts are kept for
+/// [`attach_rules`]; the block's ACCU goes to `block_accu` at the block's index.
+fn read_rule_block(p: &mut P, d: &mut Declared) -> Result<()> {
+    let n = p.word("a rule block name")?;
+    let mut b = RuleBlock::mamdani(n.clone(), Vec::new());
+    b.conjunction = None;
+    b.disjunction = None;
+    let mut accu = SNorm::Maximum;
+    let k = d.blocks.len();
+    loop {
+        let l = p.line();
+        let item = p
+            .word("AND, OR, ACT, ACCU, RULE or END_RULEBLOCK")?
+            .to_ascii_uppercase();
+        match item.as_str() {
+            "END_RULEBLOCK" => break,
+            "AND" | "OR" | "ACT" | "ACCU" => {
+                p.sym(":")?;
+                let op = p.word("an operator")?;
+                let bad = || perr(l, format!("unsupported {item} operator `{op}`"));
+                match item.as_str() {
+                    "AND" => b.conjunction = Some(TNorm::from_fcl_name(&op).ok_or_else(bad)?),
+                    "OR" => b.disjunction = Some(SNorm::from_fcl_name(&op).ok_or_else(bad)?),
+                    "ACT" => b.implication = TNorm::from_fcl_name(&op).ok_or_else(bad)?,
+                    _ => accu = SNorm::from_fcl_name(&op).ok_or_else(bad)?,
+                }
+                p.sym(";")?;
+            }
+            "RULE" => {
+                let _label = p.next("a rule number")?;
+                p.sym(":")?;
+                let mut words = Vec::new();
+                loop {
+                    match p.next("`;` ending the rule")? {
+                        Tok::Sym(";") => break,
+                        t => words.push(t.show()),
+                    }
+                }
+                d.rules.push((l, k, words.join(" ")));
+            }
+            _ => return Err(perr(l, format!("unexpected `{item}` in RULEBLOCK `{n}`"))),
+        }
+    }
+    d.blocks.push(b);
+    d.block_accu.push(accu);
+    Ok(())
+}
+
+/// The variable's RANGE, or, for a variable without one (optional for inputs),
+/// the span of its terms' kinks, Gaussians counted to three sigma.
+fn range_of(v: &Var) -> Result<(f64, f64)> {
+    if let Some(r) = v.range {
+        return Ok(r);
+    }
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for t in &v.terms {
+        t.membership.for_each_kink(|k| {
+            lo = lo.min(k);
+            hi = hi.max(k);
+        });
+        if let Membership::Gaussian { mean, sigma } = t.membership {
+            lo = lo.min(mean - 3.0 * sigma);
+            hi = hi.max(mean + 3.0 * sigma);
+        }
+    }
+    if lo < hi {
+        Ok((lo, hi))
+    } else {
+        Err(perr(
+            v.line,
+            format!(
+                "variable `{}` has no RANGE and its terms do not give one",
+                v.name
+            ),
+        ))
+    }
+}
+
+fn input_variables(ins: &[Var]) -> Result<Vec<InputVariable>> {
     let mut inputs = Vec::new();
-    for v in &ins {
+    for v in ins {
         let (lo, hi) = range_of(v)?;
         let iv = InputVariable::new(v.name.clone(), lo, hi, v.terms.clone());
         iv.validate().map_err(|e| perr(v.line, e.to_string()))?;
         inputs.push(iv);
     }
+    Ok(inputs)
+}
+
+/// Outputs start with their own ACCU (Maximum without one); [`attach_rules`]
+/// then applies the ACCU of the blocks that conclude them.
+fn output_variables(outs: &[Var]) -> Result<Vec<OutputVariable>> {
     let mut outputs = Vec::new();
-    for v in &outs {
+    for v in outs {
         let (lo, hi) = range_of(v)?;
         let mut ov = OutputVariable::new(v.name.clone(), lo, hi, v.terms.clone());
         ov.defuzzifier = v.method;
@@ -632,9 +562,24 @@ pub fn from_fcl(text: &str) -> Result<Engine> {
         ov.validate().map_err(|e| perr(v.line, e.to_string()))?;
         outputs.push(ov);
     }
+    Ok(outputs)
+}
+
+/// Parses the collected rule texts into their blocks, once every variable is
+/// known, and gives each output the ACCU of the blocks that conclude it (see
+/// the module docs): a block must declare the AND / OR its rules use, and two
+/// ACCUs for one output are a conflict.
+fn attach_rules(
+    rules: Vec<(usize, usize, String)>,
+    blocks: &mut [RuleBlock],
+    block_accu: &[SNorm],
+    outs: &[Var],
+    inputs: &[InputVariable],
+    outputs: &mut [OutputVariable],
+) -> Result<()> {
     let mut accu_set: Vec<Option<SNorm>> = outs.iter().map(|v| v.accu).collect();
     for (line, k, text) in rules {
-        let r = Rule::parse(&text, &inputs, &outputs).map_err(|e| perr(line, e.to_string()))?;
+        let r = Rule::parse(&text, inputs, outputs).map_err(|e| perr(line, e.to_string()))?;
         let (Some(b), Some(&accu)) = (blocks.get_mut(k), block_accu.get(k)) else {
             continue;
         };
@@ -678,6 +623,5 @@ pub fn from_fcl(text: &str) -> Result<Engine> {
         }
         b.rules.push(r);
     }
-    let last = p.toks.last().map_or(1, |t| t.1);
-    Engine::new(name, inputs, outputs, blocks).map_err(|e| perr(last, e.to_string()))
+    Ok(())
 }

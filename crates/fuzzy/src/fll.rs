@@ -248,6 +248,21 @@ pub(crate) fn parse_term(line: usize, value: &str) -> Result<Term> {
     Ok(Term::new(name, membership))
 }
 
+/// What the lines of a file declare, gathered in one pass. Rules are parsed only
+/// at the end, against finished variables.
+#[derive(Default)]
+struct Declared {
+    name: String,
+    description: String,
+    inputs: Vec<InputVariable>,
+    outputs: Vec<OutputVariable>,
+    blocks: Vec<RuleBlock>,
+    /// (line, block index, rule text)
+    rules: Vec<(usize, usize, String)>,
+    /// Each variable's header line, where variable-level errors are reported.
+    var_lines: Vec<(String, usize)>,
+}
+
 /// Reads an engine from FLL text. Errors name the 1-based line and the token.
 ///
 /// ```
@@ -260,14 +275,43 @@ pub(crate) fn parse_term(line: usize, value: &str) -> Result<Term> {
 /// assert_eq!(err.to_string(), "line 3: `one` is not a number (range max)");
 /// ```
 pub fn from_fll(text: &str) -> Result<Engine> {
-    let mut name = String::new();
-    let mut description = String::new();
-    let mut inputs: Vec<InputVariable> = Vec::new();
-    let mut outputs: Vec<OutputVariable> = Vec::new();
-    let mut blocks: Vec<RuleBlock> = Vec::new();
-    let mut rules: Vec<(usize, usize, String)> = Vec::new();
+    let Declared {
+        name,
+        description,
+        inputs,
+        outputs,
+        mut blocks,
+        rules,
+        var_lines,
+    } = read_lines(text)?;
+    // Variable-level checks, reported at the variable's header line.
+    for v in &inputs {
+        if let Err(e) = v.validate() {
+            return Err(at_var(&var_lines, &v.name, e));
+        }
+    }
+    for v in &outputs {
+        if let Err(e) = v.validate() {
+            return Err(at_var(&var_lines, &v.name, e));
+        }
+    }
+    attach_rules(rules, &inputs, &outputs, &mut blocks)?;
+    let last = text.lines().count();
+    if outputs.is_empty() {
+        // An empty or comment-only file is not an engine anyone meant to load.
+        return Err(perr(
+            last.max(1),
+            "no OutputVariable: the file defines no engine output".to_string(),
+        ));
+    }
+    let e = Engine::new(name, inputs, outputs, blocks).map_err(|e| perr(last, e.to_string()))?;
+    Ok(e.with_description(description))
+}
+
+/// Every `key: value` line, each applied to the section the last header opened.
+fn read_lines(text: &str) -> Result<Declared> {
+    let mut d = Declared::default();
     let mut sec = Section::None;
-    let mut var_lines: Vec<(String, usize)> = Vec::new();
     for (i, raw) in text.lines().enumerate() {
         let line = i + 1;
         let content = raw.split('#').next().unwrap_or("").trim();
@@ -283,161 +327,195 @@ pub fn from_fll(text: &str) -> Result<Engine> {
                 ))
             }
         };
-        match key {
-            "Engine" => {
-                name = value.to_string();
-                sec = Section::Engine;
-                continue;
-            }
-            "InputVariable" => {
-                inputs.push(InputVariable::new(value, 0.0, 1.0, Vec::new()));
-                var_lines.push((value.to_string(), line));
-                sec = Section::Input(inputs.len() - 1);
-                continue;
-            }
-            "OutputVariable" => {
-                outputs.push(OutputVariable::new(value, 0.0, 1.0, Vec::new()));
-                var_lines.push((value.to_string(), line));
-                sec = Section::Output(outputs.len() - 1);
-                continue;
-            }
-            "RuleBlock" => {
-                let mut b = RuleBlock::mamdani(value, Vec::new());
-                b.conjunction = None;
-                b.disjunction = None;
-                blocks.push(b);
-                sec = Section::Block(blocks.len() - 1);
-                continue;
-            }
-            _ => {}
+        if let Some(opened) = open_section(&mut d, line, key, value) {
+            sec = opened;
+            continue;
         }
-        let unknown = || perr(line, format!("unexpected key `{key}` here"));
         match sec {
             Section::None => return Err(perr(line, format!("`{key}` before any section"))),
             Section::Engine => match key {
-                "description" => description = value.to_string(),
-                _ => return Err(unknown()),
+                "description" => d.description = value.to_string(),
+                _ => return Err(unknown(line, key)),
             },
             Section::Input(k) => {
-                let v = inputs.get_mut(k).ok_or_else(unknown)?;
-                match key {
-                    "description" => v.description = value.to_string(),
-                    "enabled" => v.enabled = boolean(line, value, key)?,
-                    "lock-range" => v.lock_range = boolean(line, value, key)?,
-                    "range" => (v.min, v.max) = range(line, value)?,
-                    "term" => v.terms.push(parse_term(line, value)?),
-                    _ => return Err(unknown()),
-                }
+                let v = d.inputs.get_mut(k).ok_or_else(|| unknown(line, key))?;
+                input_key(v, line, key, value)?;
             }
             Section::Output(k) => {
-                let v = outputs.get_mut(k).ok_or_else(unknown)?;
-                match key {
-                    "description" => v.description = value.to_string(),
-                    "enabled" => v.enabled = boolean(line, value, key)?,
-                    "lock-range" => v.lock_range = boolean(line, value, key)?,
-                    "lock-previous" => {
-                        if boolean(line, value, key)? {
-                            return Err(perr(
-                                line,
-                                "`lock-previous: true` is not supported".into(),
-                            ));
-                        }
-                    }
-                    "range" => {
-                        (v.min, v.max) = range(line, value)?;
-                    }
-                    "term" => v.terms.push(parse_term(line, value)?),
-                    "aggregation" => {
-                        v.aggregation = SNorm::from_fll_name(value).ok_or_else(|| {
-                            perr(line, format!("unsupported aggregation `{value}`"))
-                        })?
-                    }
-                    "defuzzifier" => {
-                        let mut it = value.split_whitespace();
-                        let d = it.next().unwrap_or("");
-                        v.defuzzifier = Defuzzifier::from_fll_name(d)
-                            .ok_or_else(|| perr(line, format!("unsupported defuzzifier `{d}`")))?;
-                        if let Some(r) = it.next() {
-                            v.resolution =
-                                r.parse::<usize>().ok().filter(|&n| n >= 2).ok_or_else(|| {
-                                    perr(line, format!("resolution `{r}` is not an integer >= 2"))
-                                })?;
-                        }
-                        if let Some(t) = it.next() {
-                            return Err(perr(
-                                line,
-                                format!("unexpected `{t}` after the resolution"),
-                            ));
-                        }
-                    }
-                    "default" => {
-                        let d = num(line, value, "default")?;
-                        if !d.is_finite() {
-                            return Err(perr(
-                                line,
-                                format!("default `{value}` must be finite (this engine never outputs NaN)"),
-                            ));
-                        }
-                        v.default = d;
-                    }
-                    _ => return Err(unknown()),
-                }
+                let v = d.outputs.get_mut(k).ok_or_else(|| unknown(line, key))?;
+                output_key(v, line, key, value)?;
             }
             Section::Block(k) => {
-                let b = blocks.get_mut(k).ok_or_else(unknown)?;
-                match key {
-                    "description" => b.description = value.to_string(),
-                    "enabled" => b.enabled = boolean(line, value, key)?,
-                    "conjunction" => {
-                        b.conjunction = if value == "none" {
-                            None
-                        } else {
-                            Some(TNorm::from_fll_name(value).ok_or_else(|| {
-                                perr(line, format!("unsupported conjunction `{value}`"))
-                            })?)
-                        }
-                    }
-                    "disjunction" => {
-                        b.disjunction = if value == "none" {
-                            None
-                        } else {
-                            Some(SNorm::from_fll_name(value).ok_or_else(|| {
-                                perr(line, format!("unsupported disjunction `{value}`"))
-                            })?)
-                        }
-                    }
-                    "implication" => {
-                        b.implication = TNorm::from_fll_name(value).ok_or_else(|| {
-                            perr(line, format!("unsupported implication `{value}`"))
-                        })?
-                    }
-                    "activation" => {
-                        if value != "General" {
-                            return Err(perr(
-                                line,
-                                format!("unsupported activation `{value}` (only General)"),
-                            ));
-                        }
-                    }
-                    "rule" => rules.push((line, k, value.to_string())),
-                    _ => return Err(unknown()),
-                }
+                let b = d.blocks.get_mut(k).ok_or_else(|| unknown(line, key))?;
+                block_key(b, k, &mut d.rules, line, key, value)?;
             }
         }
     }
-    // Variable-level checks, reported at the variable's header line.
-    for v in &inputs {
-        if let Err(e) = v.validate() {
-            return Err(at_var(&var_lines, &v.name, e));
+    Ok(d)
+}
+
+/// A section header (`Engine:`, `InputVariable:`, `OutputVariable:`,
+/// `RuleBlock:`) starts its object and gives the section the next lines fill;
+/// any other key gives `None`.
+fn open_section(d: &mut Declared, line: usize, key: &str, value: &str) -> Option<Section> {
+    match key {
+        "Engine" => {
+            d.name = value.to_string();
+            Some(Section::Engine)
         }
-    }
-    for v in &outputs {
-        if let Err(e) = v.validate() {
-            return Err(at_var(&var_lines, &v.name, e));
+        "InputVariable" => {
+            d.inputs
+                .push(InputVariable::new(value, 0.0, 1.0, Vec::new()));
+            d.var_lines.push((value.to_string(), line));
+            Some(Section::Input(d.inputs.len() - 1))
         }
+        "OutputVariable" => {
+            d.outputs
+                .push(OutputVariable::new(value, 0.0, 1.0, Vec::new()));
+            d.var_lines.push((value.to_string(), line));
+            Some(Section::Output(d.outputs.len() - 1))
+        }
+        "RuleBlock" => {
+            let mut b = RuleBlock::mamdani(value, Vec::new());
+            b.conjunction = None;
+            b.disjunction = None;
+            d.blocks.push(b);
+            Some(Section::Block(d.blocks.len() - 1))
+        }
+        _ => None,
     }
+}
+
+fn unknown(line: usize, key: &str) -> FuzzyError {
+    perr(line, format!("unexpected key `{key}` here"))
+}
+
+fn input_key(v: &mut InputVariable, line: usize, key: &str, value: &str) -> Result<()> {
+    match key {
+        "description" => v.description = value.to_string(),
+        "enabled" => v.enabled = boolean(line, value, key)?,
+        "lock-range" => v.lock_range = boolean(line, value, key)?,
+        "range" => (v.min, v.max) = range(line, value)?,
+        "term" => v.terms.push(parse_term(line, value)?),
+        _ => return Err(unknown(line, key)),
+    }
+    Ok(())
+}
+
+fn output_key(v: &mut OutputVariable, line: usize, key: &str, value: &str) -> Result<()> {
+    match key {
+        "description" => v.description = value.to_string(),
+        "enabled" => v.enabled = boolean(line, value, key)?,
+        "lock-range" => v.lock_range = boolean(line, value, key)?,
+        "lock-previous" => {
+            if boolean(line, value, key)? {
+                return Err(perr(line, "`lock-previous: true` is not supported".into()));
+            }
+        }
+        "range" => {
+            (v.min, v.max) = range(line, value)?;
+        }
+        "term" => v.terms.push(parse_term(line, value)?),
+        "aggregation" => {
+            v.aggregation = SNorm::from_fll_name(value)
+                .ok_or_else(|| perr(line, format!("unsupported aggregation `{value}`")))?
+        }
+        "defuzzifier" => defuzzifier(v, line, value)?,
+        "default" => {
+            let d = num(line, value, "default")?;
+            if !d.is_finite() {
+                return Err(perr(
+                    line,
+                    format!("default `{value}` must be finite (this engine never outputs NaN)"),
+                ));
+            }
+            v.default = d;
+        }
+        _ => return Err(unknown(line, key)),
+    }
+    Ok(())
+}
+
+/// `defuzzifier: Name [resolution]`.
+fn defuzzifier(v: &mut OutputVariable, line: usize, value: &str) -> Result<()> {
+    let mut it = value.split_whitespace();
+    let d = it.next().unwrap_or("");
+    v.defuzzifier = Defuzzifier::from_fll_name(d)
+        .ok_or_else(|| perr(line, format!("unsupported defuzzifier `{d}`")))?;
+    if let Some(r) = it.next() {
+        v.resolution = r
+            .parse::<usize>()
+            .ok()
+            .filter(|&n| n >= 2)
+            .ok_or_else(|| perr(line, format!("resolution `{r}` is not an integer >= 2")))?;
+    }
+    if let Some(t) = it.next() {
+        return Err(perr(line, format!("unexpected `{t}` after the resolution")));
+    }
+    Ok(())
+}
+
+/// A key of rule block `b` (index `k`); rule texts wait in `rules` for
+/// [`attach_rules`].
+fn block_key(
+    b: &mut RuleBlock,
+    k: usize,
+    rules: &mut Vec<(usize, usize, String)>,
+    line: usize,
+    key: &str,
+    value: &str,
+) -> Result<()> {
+    match key {
+        "description" => b.description = value.to_string(),
+        "enabled" => b.enabled = boolean(line, value, key)?,
+        "conjunction" => {
+            b.conjunction = if value == "none" {
+                None
+            } else {
+                Some(
+                    TNorm::from_fll_name(value)
+                        .ok_or_else(|| perr(line, format!("unsupported conjunction `{value}`")))?,
+                )
+            }
+        }
+        "disjunction" => {
+            b.disjunction = if value == "none" {
+                None
+            } else {
+                Some(
+                    SNorm::from_fll_name(value)
+                        .ok_or_else(|| perr(line, format!("unsupported disjunction `{value}`")))?,
+                )
+            }
+        }
+        "implication" => {
+            b.implication = TNorm::from_fll_name(value)
+                .ok_or_else(|| perr(line, format!("unsupported implication `{value}`")))?
+        }
+        "activation" => {
+            if value != "General" {
+                return Err(perr(
+                    line,
+                    format!("unsupported activation `{value}` (only General)"),
+                ));
+            }
+        }
+        "rule" => rules.push((line, k, value.to_string())),
+        _ => return Err(unknown(line, key)),
+    }
+    Ok(())
+}
+
+/// Parses the collected rule texts into their blocks, once every variable is
+/// known; a block must allow the `and` / `or` its rules use.
+fn attach_rules(
+    rules: Vec<(usize, usize, String)>,
+    inputs: &[InputVariable],
+    outputs: &[OutputVariable],
+    blocks: &mut [RuleBlock],
+) -> Result<()> {
     for (line, k, text) in rules {
-        let r = Rule::parse(&text, &inputs, &outputs).map_err(|e| perr(line, e.to_string()))?;
+        let r = Rule::parse(&text, inputs, outputs).map_err(|e| perr(line, e.to_string()))?;
         if let Some(b) = blocks.get_mut(k) {
             if r.antecedent.uses_and() && b.conjunction.is_none() {
                 return Err(perr(
@@ -460,16 +538,7 @@ pub fn from_fll(text: &str) -> Result<Engine> {
             b.rules.push(r);
         }
     }
-    let last = text.lines().count();
-    if outputs.is_empty() {
-        // An empty or comment-only file is not an engine anyone meant to load.
-        return Err(perr(
-            last.max(1),
-            "no OutputVariable: the file defines no engine output".to_string(),
-        ));
-    }
-    let e = Engine::new(name, inputs, outputs, blocks).map_err(|e| perr(last, e.to_string()))?;
-    Ok(e.with_description(description))
+    Ok(())
 }
 
 fn at_var(lines: &[(String, usize)], name: &str, e: FuzzyError) -> FuzzyError {
