@@ -78,3 +78,37 @@ fn a_ga_past_its_evaluation_budget_is_refused() {
         ],
     );
 }
+
+#[test]
+fn a_centroid_resolution_past_its_bound_is_refused() {
+    let out = tmp("cli_limits_fuzzy");
+    for (file, needles) in [
+        (
+            "tests/malformed/fll/huge-resolution.fll",
+            &["line 56", "2000000000", "[2, 1000000]"][..],
+        ),
+        (
+            "tests/malformed/fcl/resolution-is-not-fcl.fcl",
+            &["line 66", "RESOLUTION"][..],
+        ),
+    ] {
+        let f = repo(file);
+        refused(
+            &[
+                "fuzzy",
+                "eval",
+                f.to_str().unwrap(),
+                "--input",
+                "u1=30",
+                "--input",
+                "u2=-10",
+                "--input",
+                "d_e=5",
+                "--input",
+                "theta_e_in=20",
+            ],
+            &out,
+            needles,
+        );
+    }
+}

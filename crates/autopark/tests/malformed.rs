@@ -197,6 +197,10 @@ fn fll_files() {
         &got,
         &[
             ("duplicate-term.fll", &["line 3", "duplicate term `NB`"]),
+            (
+                "huge-resolution.fll",
+                &["line 56", "`2000000000`", "[2, 1000000]"],
+            ),
             // The second `u1` replaces nothing and `u2` is never declared: the reader
             // reports the rule that uses `u2`, not the duplicate (see the report).
             ("duplicate-variable.fll", &["line 86", "`u2`"]),
@@ -236,6 +240,10 @@ fn fcl_files() {
             ("no-end.fcl", &["line 171", "end of file"]),
             ("not-a-number.fcl", &["line 19", "`abc`"]),
             ("truncated.fcl", &["line 88", "end of file"]),
+            (
+                "resolution-is-not-fcl.fcl",
+                &["line 66", "unexpected `RESOLUTION`"],
+            ),
             ("unknown-variable-in-rule.fcl", &["line 87", "`zz`"]),
         ],
     );

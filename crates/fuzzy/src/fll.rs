@@ -43,7 +43,7 @@ use crate::membership::{Membership, Term};
 use crate::norm::{SNorm, TNorm};
 use crate::rule::{Dialect, Rule};
 use crate::rule_block::RuleBlock;
-use crate::variable::{InputVariable, OutputVariable};
+use crate::variable::{InputVariable, OutputVariable, MAX_RESOLUTION};
 use std::fmt::Write;
 
 /// Writes an engine as FLL text.
@@ -446,8 +446,13 @@ fn defuzzifier(v: &mut OutputVariable, line: usize, value: &str) -> Result<()> {
         v.resolution = r
             .parse::<usize>()
             .ok()
-            .filter(|&n| n >= 2)
-            .ok_or_else(|| perr(line, format!("resolution `{r}` is not an integer >= 2")))?;
+            .filter(|n| (2..=MAX_RESOLUTION).contains(n))
+            .ok_or_else(|| {
+                perr(
+                    line,
+                    format!("resolution `{r}` is not an integer in [2, {MAX_RESOLUTION}]"),
+                )
+            })?;
     }
     if let Some(t) = it.next() {
         return Err(perr(line, format!("unexpected `{t}` after the resolution")));

@@ -26,4 +26,4 @@ pub use membership::{Membership, Term};
 pub use norm::{SNorm, TNorm};
 pub use rule::{Antecedent, Consequent, Dialect, Rule};
 pub use rule_block::RuleBlock;
-pub use variable::{InputVariable, OutputVariable};
+pub use variable::{InputVariable, OutputVariable, MAX_RESOLUTION};

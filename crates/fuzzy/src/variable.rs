@@ -49,6 +49,11 @@ impl InputVariable {
     }
 }
 
+/// Largest sampling resolution of an output: an evaluation samples the aggregate at
+/// `resolution + 1` points, so 10^6 already costs milliseconds per evaluation (the centroid's
+/// error falls as 1/resolution^2; the default 1000 is far below any visible error).
+pub const MAX_RESOLUTION: usize = 1_000_000;
+
 /// An output of the engine, with how its fuzzy set is aggregated and defuzzified.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct OutputVariable {
@@ -109,10 +114,13 @@ impl OutputVariable {
                 reason: format!("default must be finite, got {}", self.default),
             });
         }
-        if self.resolution < 2 {
+        if !(2..=MAX_RESOLUTION).contains(&self.resolution) {
             return Err(FuzzyError::InvalidVariable {
                 variable: self.name.clone(),
-                reason: format!("resolution must be >= 2, got {}", self.resolution),
+                reason: format!(
+                    "resolution must be in [2, {MAX_RESOLUTION}], got {}",
+                    self.resolution
+                ),
             });
         }
         Ok(())

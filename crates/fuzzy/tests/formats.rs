@@ -254,3 +254,28 @@ fn malformed_fcl_names_line_and_token() {
     assert_eq!(line, 2);
     assert!(from_fcl("").is_err());
 }
+
+/// The sampling resolution is bounded in the engine too, not only in the FLL reader, so
+/// an engine built in code cannot ask for 2*10^9 samples per evaluation either.
+#[test]
+fn a_resolution_past_the_bound_is_refused_by_the_engine() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../controllers/paper-unoptimised.fll"
+    ))
+    .unwrap();
+    let engine = fuzzy::fll::from_fll(&text).unwrap();
+    let build = |resolution: usize| {
+        let mut outputs = engine.outputs().to_vec();
+        outputs[0].resolution = resolution;
+        fuzzy::Engine::new(
+            "bounded",
+            engine.inputs().to_vec(),
+            outputs,
+            engine.rule_blocks().to_vec(),
+        )
+    };
+    let e = build(2_000_000_000).unwrap_err().to_string();
+    assert!(e.contains("2000000000") && e.contains("1000000"), "{e}");
+    assert!(build(fuzzy::MAX_RESOLUTION).is_ok());
+}
