@@ -100,7 +100,20 @@ fn drive_scenario_in_reverse_with_the_shipped_controller() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(out.contains("reached      yes"), "{out}");
-    assert!(out.contains("contacts"), "{out}");
+    // Goal seeking does not avoid obstacles: the printed count of touching steps must
+    // be the count found here, independently, on the written trajectory.
+    let printed: usize = out
+        .lines()
+        .find_map(|l| l.strip_prefix("contacts"))
+        .and_then(|r| r.split_whitespace().next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no contacts line: {out}"));
+    let counted = brute_force_contacts(&sc, &a.join("trajectory.csv"));
+    assert_eq!(printed, counted, "{out}");
+    assert!(
+        counted > 0,
+        "this run drives through the kerb or a parked car"
+    );
     let fll = repo("controllers/paper-unoptimised.fll");
     let o = autopark(&[
         "drive",
@@ -162,4 +175,75 @@ fn bad_arguments_name_the_argument() {
         ]),
         "missing.fll",
     );
+}
+
+/// Steps of `trajectory.csv` whose footprint overlaps an obstacle of the scenario or
+/// leaves its drivable area, by brute force: every edge pair tested for crossing, and
+/// every vertex for containment (crossing number), with none of autopark's geometry.
+fn brute_force_contacts(scenario: &Path, csv: &Path) -> usize {
+    let text = std::fs::read_to_string(scenario).unwrap();
+    let sc = autopark::io::scenario_toml::parse(&text, "s.toml").unwrap();
+    let world = sc.world();
+    let poly = |p: &autopark::geometry::Polygon| -> Vec<(f64, f64)> {
+        p.vertices().iter().map(|v| (v.x, v.y)).collect()
+    };
+    let obstacles: Vec<Vec<(f64, f64)>> =
+        world.obstacles.iter().map(|o| poly(&o.polygon)).collect();
+    let area = world.boundary.as_ref().map(poly).unwrap_or_default();
+    let (_, rows) = rows(csv);
+    rows.iter()
+        .filter(|r| {
+            let car: Vec<(f64, f64)> = sc
+                .vehicle
+                .corners(Pose::new(r[1], r[2], r[3]))
+                .iter()
+                .map(|c| (c.x, c.y))
+                .collect();
+            obstacles.iter().any(|o| overlap(&car, o))
+                || car
+                    .iter()
+                    .any(|&c| !inside(c, &area) || on_boundary(c, &area))
+        })
+        .count()
+}
+
+fn edges(p: &[(f64, f64)]) -> impl Iterator<Item = ((f64, f64), (f64, f64))> + '_ {
+    (0..p.len()).map(move |i| (p[i], p[(i + 1) % p.len()]))
+}
+
+fn cross(o: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
+    (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
+}
+
+fn segments_meet(a: (f64, f64), b: (f64, f64), c: (f64, f64), d: (f64, f64)) -> bool {
+    let (d1, d2) = (cross(a, b, c), cross(a, b, d));
+    let (d3, d4) = (cross(c, d, a), cross(c, d, b));
+    let within = |p: (f64, f64), q: (f64, f64), r: (f64, f64)| {
+        r.0 >= p.0.min(q.0) && r.0 <= p.0.max(q.0) && r.1 >= p.1.min(q.1) && r.1 <= p.1.max(q.1)
+    };
+    (d1 * d2 < 0.0 && d3 * d4 < 0.0)
+        || (d1 == 0.0 && within(a, b, c))
+        || (d2 == 0.0 && within(a, b, d))
+        || (d3 == 0.0 && within(c, d, a))
+        || (d4 == 0.0 && within(c, d, b))
+}
+
+fn inside(p: (f64, f64), poly: &[(f64, f64)]) -> bool {
+    let mut c = false;
+    for (a, b) in edges(poly) {
+        if (a.1 > p.1) != (b.1 > p.1) && p.0 < a.0 + (p.1 - a.1) / (b.1 - a.1) * (b.0 - a.0) {
+            c = !c;
+        }
+    }
+    c
+}
+
+fn on_boundary(p: (f64, f64), poly: &[(f64, f64)]) -> bool {
+    edges(poly).any(|(a, b)| segments_meet(a, b, p, p))
+}
+
+fn overlap(a: &[(f64, f64)], b: &[(f64, f64)]) -> bool {
+    edges(a).any(|(p, q)| edges(b).any(|(r, s)| segments_meet(p, q, r, s)))
+        || a.iter().any(|&v| inside(v, b))
+        || b.iter().any(|&v| inside(v, a))
 }

@@ -54,7 +54,11 @@ fn tune_small_ga_on_the_paper_case() {
     }
     let before = e_of(&stdout, "before");
     let after = e_of(&stdout, "after");
-    assert!(after <= before, "{stdout}");
+    // `tune` returns the base controller unless the GA is strictly better, so `<=`
+    // would always hold. With seed 2 even this small GA improves the paper's case
+    // (E 397.844 -> 391.07, measured), and the base's E is the paper's unoptimised one.
+    assert!((before - 397.844).abs() < 1e-3, "{stdout}");
+    assert!(after < before - 1.0, "the GA did not improve E: {stdout}");
     // The written controller loads and gives the printed E.
     let drive_out = tmp("cli_tune_drive");
     let fll = out.join("controller.fll");

@@ -34,16 +34,20 @@ fn steering_allocates_nothing() {
     let _ = c.steer(Pose::new(5.0, 1.0, 0.1), goal, Gear::Reverse);
     let before = ALLOCS.load(Ordering::SeqCst);
     let mut sum = 0.0;
+    let mut steered = 0usize;
     for k in 0..2000 {
         let a = f64::from(k) * 0.01;
         let car = Pose::new(8.0 * a.cos(), 5.0 * a.sin(), a);
         for gear in [Gear::Forward, Gear::Reverse] {
             if let Ok(s) = c.steer(car, goal, gear) {
                 sum += s.phi_rad;
+                steered += 1;
             }
         }
     }
     let after = ALLOCS.load(Ordering::SeqCst);
+    // Every one of the 4000 evaluations steered: none took an early error path.
+    assert_eq!(steered, 4000);
     assert!(sum.is_finite());
     assert_eq!(after - before, 0);
 }

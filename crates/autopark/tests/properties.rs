@@ -89,8 +89,11 @@ proptest! {
         let kernel = Kernel::new(sc).ok();
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let start = random_start(sc, &mut rng, kernel.as_ref()).expect("the aisle has room");
-        // An infeasible start may yield no plan; a plan that comes back must be sound.
-        if let Ok(plan) = plan_from(start, seed) {
+        // Every random aisle start of paper-lot (half its spaces free) has a plan, and it
+        // must be sound.
+        let plan = plan_from(start, seed);
+        prop_assert!(plan.is_ok(), "no plan from {start:?}: {:?}", plan.err());
+        if let Ok(plan) = plan {
             let world = sc.world();
             prop_assert!(ValidityChecker::new(&sc.vehicle, &world, sc.margins).check_path(&plan.path).is_ok());
             prop_assert!(ValidityChecker::new(&sc.vehicle, &world, Margins::ZERO).check_path(&plan.path).is_ok());

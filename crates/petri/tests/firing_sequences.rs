@@ -225,7 +225,11 @@ proptest! {
     fn enabled_firing_vector_equals_sequential_firing(net in arb_net(), sigma in prop::collection::vec(0u32..3, 4)) {
         let m0 = net.initial_marking();
         let sigma: Vec<u32> = sigma.into_iter().cycle().take(net.transition_count()).collect();
-        if let Ok(step) = net.fire_vector(&m0, &sigma) {
+        // Only vectors that fire as one step are compared; proptest fails the test when
+        // it cannot find enough of them, so the comparison cannot be skipped silently.
+        let fired = net.fire_vector(&m0, &sigma);
+        prop_assume!(fired.is_ok());
+        if let Ok(step) = fired {
             let mut m = m0.clone();
             for (t, &times) in net.transitions().map(|(t, _)| t).zip(&sigma) {
                 for _ in 0..times {
