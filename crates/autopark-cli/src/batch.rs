@@ -208,7 +208,7 @@ fn print_summary(s: &BatchSummary, requested: usize, out: &Path) {
         );
     };
     p("length", &s.length_m, "m (parked runs)");
-    p("gear changes", &s.gear_changes, "(parked runs)");
+    p("gear runs", &s.gear_changes, "(parked runs)");
     p("planning", &s.plan_ms, "ms (all runs)");
     p("final error", &s.final_error_m, "m (parked runs)");
     if !s.failure_reasons.is_empty() {
@@ -233,7 +233,7 @@ fn pe<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow::anyhow!("{e:?}")
 }
 
-/// Four histograms: length, gear changes, planning time (all runs) and final error
+/// Four histograms: length, gear runs, planning time (all runs) and final error
 /// (parked runs).
 fn draw_distributions(file: &Path, rows: &[BatchRow]) -> Result<()> {
     init_font();
@@ -247,7 +247,7 @@ fn draw_distributions(file: &Path, rows: &[BatchRow]) -> Result<()> {
             parked.iter().map(|r| r.length_m).collect(),
         ),
         (
-            "gear changes (parked)",
+            "gear runs (parked)",
             parked.iter().map(|r| r.gear_changes as f64).collect(),
         ),
         (

@@ -209,7 +209,7 @@ fn print_route_set(set: &RouteSet) {
         );
         for r in &s.routes {
             println!(
-                "  [{} firings, {} gear changes] {}",
+                "  [{} firings, {} gear runs] {}",
                 r.len(),
                 r.gear_changes,
                 r.describe()

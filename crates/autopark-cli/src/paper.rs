@@ -386,7 +386,7 @@ fn movies(p: &Paper) -> Result<Entry> {
         let r = crate::run::run_scenario(&sc, &mut ctrl, &d)?;
         let _ = write!(
             nums_m,
-            "movie {}: {:?} in {} after {} re-plan(s), {} gear changes, {:.1} m, {} collisions, final {:.3} m / {:.2} deg; ",
+            "movie {}: {:?} in {} after {} re-plan(s), {} gear runs, {:.1} m, {} collisions, final {:.3} m / {:.2} deg; ",
             i + 1,
             r.outcome,
             r.space.as_deref().unwrap_or("-"),
@@ -614,7 +614,7 @@ fn fig23(sc: &Scenario, path: &Path) -> Result<String> {
         }
         let _ = write!(
             nums,
-            "{id}: {} gear changes, {:.2} m; ",
+            "{id}: {} gear runs, {:.2} m; ",
             p.gear_runs(),
             p.length_m()
         );

@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 pub struct Args {
     /// Scenario file (TOML).
     scenario: PathBuf,
-    /// Eq. 11 weights W1,W2,W3 of length, gear changes and summed steering
+    /// Eq. 11 weights W1,W2,W3 of length, gear runs (N_g) and summed steering
     /// (default: the scenario's).
     #[arg(long, allow_hyphen_values = true)]
     weights: Option<String>,
@@ -176,7 +176,7 @@ pub fn run(args: Args) -> Result<()> {
     println!("space        {}", plan.space);
     println!("route        {}", plan.route.join(" -> "));
     println!("length D     {:.2} m", plan.objectives.length_m);
-    println!("gear changes {}", plan.objectives.gear_changes);
+    println!("gear runs    {}", plan.objectives.gear_changes);
     println!("sum |phi|    {:.3} rad", plan.objectives.steer_sum_rad);
     println!("fitness      {:.4}", plan.fitness);
     println!("time         caches {t_caches:.1} ms, GA {t_plan:.1} ms");
@@ -295,6 +295,10 @@ type Getter = fn(&GenerationRecord) -> f64;
 type Series = (&'static str, Getter, RGBColor);
 
 /// Fig. 26: fitness (best, mean, worst), D, N_g and sum |phi| of the best per generation.
+///
+/// Eq. 11 normalises by the current population's maxima, so a generation's best fitness
+/// and its D, N_g and sum |phi| need not improve from one generation to the next; each of
+/// those three panels also draws the lowest value seen so far, in absolute terms.
 fn draw_convergence(file: &Path, history: &[GenerationRecord], weights: [f64; 3]) -> Result<()> {
     init_font();
     let root = BitMapBackend::new(file, (1100, 800)).into_drawing_area();
@@ -312,7 +316,7 @@ fn draw_convergence(file: &Path, history: &[GenerationRecord], weights: [f64; 3]
     let g_max = history.last().map_or(1, |h| h.generation.max(1)) as f64;
     let panels: [(&str, Vec<Series>); 4] = [
         (
-            "fitness",
+            "fitness (Eq. 11, normalised in each generation: not monotone)",
             vec![
                 ("best", |h| h.best, RGBColor(30, 80, 200)),
                 ("mean", |h| h.mean, RGBColor(40, 150, 60)),
@@ -371,6 +375,7 @@ fn draw_convergence(file: &Path, history: &[GenerationRecord], weights: [f64; 3]
             .draw()
             .map_err(pe)?;
         let multi = series.len() > 1;
+        let first = series.first().map(|s| s.1);
         for (label, get, colour) in series {
             let drawn = chart
                 .draw_series(LineSeries::new(
@@ -381,13 +386,31 @@ fn draw_convergence(file: &Path, history: &[GenerationRecord], weights: [f64; 3]
                     colour.stroke_width(2),
                 ))
                 .map_err(pe)?;
-            if multi {
-                drawn.label(label).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-                });
-            }
+            drawn.label(label).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+            });
         }
-        if multi {
+        if let (false, Some(get)) = (multi, first) {
+            // The lowest so far: what the search has found, whatever the normalisation.
+            let mut low = f64::INFINITY;
+            let points: Vec<(f64, f64)> = history
+                .iter()
+                .filter(|h| get(h).is_finite())
+                .map(|h| {
+                    low = low.min(get(h));
+                    (h.generation as f64, low)
+                })
+                .collect();
+            let grey = RGBColor(230, 140, 20);
+            chart
+                .draw_series(LineSeries::new(points, grey.stroke_width(2)))
+                .map_err(pe)?
+                .label("lowest so far")
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], grey.stroke_width(2))
+                });
+        }
+        {
             chart
                 .configure_series_labels()
                 .background_style(WHITE.mix(0.8))

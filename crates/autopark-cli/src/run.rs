@@ -92,7 +92,7 @@ pub fn print_summary(r: &RunRecord, out: &Path) {
     );
     println!("space       {}", r.space.as_deref().unwrap_or("-"));
     println!("re-plans    {}", r.replans);
-    println!("gear changes {}", r.gear_changes);
+    println!("gear runs    {}", r.gear_changes);
     println!("length      {:.2} m", r.length_m);
     println!("collisions  {}", r.collisions);
     println!(

@@ -99,10 +99,9 @@ fn print_summary(s: &Solved, out: &Path) {
         println!("outcome       {outcome} ({})", r.reason);
     }
     println!(
-        "plan          {:.2} m, {} gear runs ({} gear changes), {} expansions, {:.1} ms",
+        "plan          {:.2} m, {} gear runs, {} expansions, {:.1} ms",
         s.plan.path.length_m(),
         s.plan.path.gear_runs(),
-        s.plan.path.gear_runs().saturating_sub(1),
         s.plan.stats.expansions,
         s.plan.stats.elapsed_ms
     );

@@ -2,6 +2,7 @@
 
 use autopark::collision::{Margins, ValidityChecker};
 use autopark::manoeuvre::arcs::ArcsPlanner;
+use autopark::model::path::Gear;
 use autopark::model::scenario::Scenario;
 use autopark::model::vehicle::Pose;
 
@@ -35,9 +36,12 @@ fn arcs_enter_the_single_space_between_parked_cars() {
     let goal = space.goal_pose(&sc.vehicle);
     assert!((end.position() - goal.position()).length() < 1e-6);
     println!(
-        "gear changes {} length {:.2} moves {}",
+        "gear runs {} length {:.2} moves {}",
         path.gear_runs(),
         path.length_m(),
         planner.in_space_moves()
     );
+    // The README's claim: reverse in, then one forward correction.
+    let gears: Vec<_> = path.segments.iter().map(|s| s.gear).collect();
+    assert_eq!(gears, [Gear::Reverse, Gear::Forward], "{gears:?}");
 }

@@ -215,7 +215,7 @@ impl<'a> ClosedLoop<'a> {
         let plan_ms = t0.elapsed().as_secs_f64() * 1e3;
         if !self.plans.is_empty() {
             let detail = format!(
-                "new target {} ({} gear changes, {:.1} m)",
+                "new target {} ({} gear runs, {:.1} m)",
                 plan.space, plan.objectives.gear_changes, plan.objectives.length_m
             );
             self.event(self.t, "replan", detail);

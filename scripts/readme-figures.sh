@@ -1,0 +1,101 @@
+#!/usr/bin/env bash
+# Prints every figure of the README's "Results" table, each with the command that made it,
+# so that the README can be checked against the code of the same commit (and drift seen).
+# Release build; about a minute on two cores. Figures of the Reliability and Performance
+# sections take hours or an idle machine: their commands are printed, not run.
+#
+#   scripts/readme-figures.sh [BIN]      # BIN defaults to target/release/autopark
+set -euo pipefail
+here="$(cd "$(dirname "$0")/.." && pwd)"
+bin="${1:-$here/target/release/autopark}"
+[ -x "$bin" ] || (cd "$here" && cargo build -q --release -p autopark-cli)
+tpcap_dir="${TPCAP_DIR:-$here/../shared/benchmarks/tpcap}"
+out="$(mktemp -d)"
+trap 'rm -rf "$out"' EXIT
+
+show() { printf '%-58s %s\n' "$1" "$2"; printf '%-58s   $ %s\n' "" "$3"; }
+
+summary() { # run.json -> one line
+  python3 - "$1" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+print(f'{r["outcome"]} in {r["space"]}, {r["replans"]} re-plan(s), N_g {r["gear_changes"]}, '
+      f'{r["length_m"]:.2f} m, {r["collisions"]} contact steps, '
+      f'final {r["final_error_m"]*1000:.1f} mm / {r["final_error_deg"]:.2f} deg')
+PY
+}
+
+cmd="autopark net --demo-case"
+routes=$("$bin" net --demo-case --out "$out/net-demo" | grep -c -- '-> P5' || true)
+show "demonstrative net (Figs. 9-12), car in P8: routes to P5" "$routes" "$cmd"
+
+cmd="autopark net scenarios/paper-lot.toml"
+"$bin" net "$here/scenarios/paper-lot.toml" --out "$out/net-lot" > "$out/net-lot.txt"
+show "paper-lot net" "$(grep -E '^(places|transitions) \(' "$out/net-lot.txt" | sed 's/:.*//' | paste -sd' ') , $(grep '^reachable' "$out/net-lot.txt")" "$cmd"
+
+cmd="autopark drive --start 20,30,-50 --goal 50,70,60"
+d=$("$bin" drive --start 20,30,-50 --goal 50,70,60 --out "$out/drive")
+show "goal seeking, unoptimised controller" "$(echo "$d" | grep -E '^(final error|E \(Eq. 17\))' | sed 's/  */ /g' | paste -sd';')" "$cmd"
+
+cmd="autopark tune --generations 50"
+t=$("$bin" tune --generations 50 --out "$out/tune")
+show "GA tuning, population 20, 50 generations, seed 1" "$(echo "$t" | grep -E '^(before|after)' | sed 's/  */ /g' | paste -sd';')" "$cmd"
+
+cmd="autopark paper (Fig. 22 row of index.html)"
+"$bin" paper --out "$out/paper" > /dev/null
+python3 - "$out/paper/index.html" <<'PY'
+import re, sys
+html = open(sys.argv[1]).read()
+row = re.search(r'<td>Fig\. 22</td>.*?</td><td>(.*?)</td>', html, re.S)
+print(f'{"reverse tracking of the quintic (Fig. 22)":58s} {row.group(1) if row else "?"}')
+PY
+printf '%-58s   $ %s\n' "" "$cmd"
+python3 - <<'PY'
+# The reference quintic of the (8, 6.5) case: its largest curvature, by a dense scan of
+# Eq. 8 on Eq. 6 (independent of the Rust code).
+xe, ye = 8.0, 6.5
+def d1(x): s = x / xe; return 30 * ye * s * s * (s - 1) ** 2 / xe
+def d2(x): s = x / xe; return 60 * ye * s * (2 * s - 1) * (s - 1) / xe ** 2
+k = max(abs(d2(x)) / (1 + d1(x) ** 2) ** 1.5 for x in (i * xe / 200000 for i in range(200001)))
+print(f'{"largest curvature of the (8, 6.5) quintic":58s} {k:.3f} 1/m')
+print(f'{"":58s}   $ python3 (Eq. 6 and Eq. 8, dense scan)')
+PY
+
+for sc in movie1-no-obstacle movie2-space-occupied-at-start movie3-space-taken-while-driving \
+          mixed-lot mixed-movie3-bay-taken forward-bays paper-single-space; do
+  "$bin" run "$here/scenarios/$sc.toml" --out "$out/$sc" > /dev/null
+  show "$sc" "$(summary "$out/$sc/run.json")" "autopark run scenarios/$sc.toml"
+done
+
+# forward-bays with its target taken while driving.
+f="$out/forward-bays-taken.toml"
+{ cat "$here/scenarios/forward-bays.toml"; printf '\n[[events]]\nat_s = 4.0\noccupy = "G1"\n'; } > "$f"
+"$bin" run "$f" --out "$out/forward-bays-taken" > /dev/null
+show "forward-bays, G1 taken at 4 s" "$(summary "$out/forward-bays-taken/run.json")" "autopark run (forward-bays.toml + [[events]] at_s = 4.0, occupy = \"G1\")"
+
+# Starts the paper's pieces cannot leave (the kernel's connect_k).
+for start in "12.0 5.5 180.0" "14.0 4.5 90.0" "21.5 1.9 28.65"; do
+  set -- $start
+  f="$out/start-$1-$2.toml"
+  python3 - "$here/scenarios/paper-lot.toml" "$f" "$1" "$2" "$3" <<'PY'
+import re, sys
+text = open(sys.argv[1]).read()
+x, y, th = sys.argv[3:6]
+text = re.sub(r'\[start\]\nx = [^\n]*\ny = [^\n]*\ntheta_deg = [^\n]*',
+              f'[start]\nx = {x}\ny = {y}\ntheta_deg = {th}', text)
+open(sys.argv[2], 'w').write(text)
+PY
+  "$bin" run "$f" --out "$out/start-$1-$2" > /dev/null
+  show "paper-lot from ($1, $2, $3 deg)" "$(summary "$out/start-$1-$2/run.json")" "autopark run (paper-lot.toml, [start] x = $1, y = $2, theta_deg = $3)"
+done
+
+for c in 1 2 3; do
+  o=$("$bin" tpcap "$tpcap_dir/Case$c.csv" --out "$out/tpcap$c")
+  show "TPCAP case $c" "$(summary "$out/tpcap$c/run.json"); $(echo "$o" | grep '^plan' | sed 's/  */ /g; s/, [0-9.]* ms//')" "autopark tpcap Case$c.csv"
+done
+
+echo
+echo "Not run here (hours, or an idle machine):"
+echo "  $ autopark batch scenarios/paper-lot.toml --runs 10000 --random-start --random-occupancy 0.5 --events-rate 0.3"
+echo "  $ cargo run --release -p autopark --example min_space"
+echo "  $ cargo bench -p autopark (regions, lot_net, controller, plan, hybrid_astar, tuning), -p fuzzy, -p genetic, -p petri, -p reeds_shepp"
