@@ -32,6 +32,11 @@ pub struct Args {
     /// GA seed (default: the scenario's).
     #[arg(long)]
     seed: Option<u64>,
+    /// Stop the GA after the first generation that ends past this many seconds of wall
+    /// time (then population x generations may exceed 10^6; the plan is the best found,
+    /// and how many generations ran depends on the machine).
+    #[arg(long)]
+    time_limit_s: Option<f64>,
     /// Output directory: plan.json, history.csv, plan.png, convergence.png.
     #[arg(long, default_value = "out/plan")]
     out: PathBuf,
@@ -106,10 +111,16 @@ fn config(args: &Args, sc: &Scenario) -> Result<OptimiserConfig> {
     if cfg.generations < 1 {
         bail!("--generations {}: must be at least 1", cfg.generations);
     }
+    if let Some(t) = args.time_limit_s {
+        if !(t.is_finite() && t > 0.0) {
+            bail!("--time-limit-s {t}: must be finite and > 0");
+        }
+        cfg.time_limit_s = Some(t);
+    }
     let evaluations = cfg.population.saturating_mul(cfg.generations);
-    if evaluations > MAX_GA_EVALUATIONS {
+    if evaluations > MAX_GA_EVALUATIONS && cfg.time_limit_s.is_none() {
         bail!(
-            "--population {} x --generations {} = {evaluations} evaluations: must be at most {MAX_GA_EVALUATIONS}",
+            "--population {} x --generations {} = {evaluations} evaluations: must be at most {MAX_GA_EVALUATIONS} (or give --time-limit-s)",
             cfg.population,
             cfg.generations
         );
@@ -179,6 +190,13 @@ pub fn run(args: Args) -> Result<()> {
     println!("gear runs    {}", plan.objectives.gear_changes);
     println!("sum |phi|    {:.3} rad", plan.objectives.steer_sum_rad);
     println!("fitness      {:.4}", plan.fitness);
+    if plan.history.len() < cfg.generations {
+        println!(
+            "stopped      by --time-limit-s after {} of {} generations",
+            plan.history.len(),
+            cfg.generations
+        );
+    }
     println!("time         caches {t_caches:.1} ms, GA {t_plan:.1} ms");
     println!(
         "wrote        {}/plan.json, history.csv, plan.png, convergence.png",

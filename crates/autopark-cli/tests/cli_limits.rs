@@ -112,3 +112,32 @@ fn a_centroid_resolution_past_its_bound_is_refused() {
         );
     }
 }
+
+#[test]
+fn with_a_time_limit_a_large_ga_runs_and_stops_by_it() {
+    let out = tmp("cli_limits_plan_time");
+    let lot = repo("scenarios/single-space-no-neighbours.toml");
+    let o = autopark(&[
+        "plan",
+        lot.to_str().unwrap(),
+        "--population",
+        "20",
+        "--generations",
+        "1000000",
+        "--time-limit-s",
+        "0.3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains("stopped      by --time-limit-s after"),
+        "{stdout}"
+    );
+    assert!(out.join("plan.json").exists());
+    fails_naming(
+        &autopark(&["plan", lot.to_str().unwrap(), "--time-limit-s", "nan"]),
+        "--time-limit-s",
+    );
+}

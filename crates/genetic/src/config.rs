@@ -36,6 +36,11 @@ pub struct GaConfig {
     pub stagnation: Option<usize>,
     /// Seed of the run: the same seed gives the same run, bit for bit.
     pub seed: u64,
+    /// Stop after the first generation that ends past this much wall time, seconds. Off
+    /// by default: a run it stops is reproducible only up to the generation it reached,
+    /// which depends on the machine (the outcome says so by its stop reason).
+    #[serde(default)]
+    pub time_limit_s: Option<f64>,
 }
 
 impl Default for GaConfig {
@@ -50,6 +55,7 @@ impl Default for GaConfig {
             target_fitness: None,
             stagnation: None,
             seed: 0,
+            time_limit_s: None,
         }
     }
 }
@@ -113,6 +119,11 @@ impl GaConfig {
                 0,
                 "a tournament needs at least one contestant",
             ));
+        }
+        if let Some(t) = self.time_limit_s {
+            if !(t.is_finite() && t > 0.0) {
+                return Err(bad("time_limit_s", t, "must be finite and > 0"));
+            }
         }
         if let Some(t) = self.target_fitness {
             if t.is_nan() {

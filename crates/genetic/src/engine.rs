@@ -157,6 +157,7 @@ impl<S: SearchSpace> Ga<S> {
     {
         let cfg = &self.config;
         let n = cfg.population;
+        let started = std::time::Instant::now();
         let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
 
         let mut genomes: Vec<S::Genome> = self.initial.clone();
@@ -190,6 +191,12 @@ impl<S: SearchSpace> Ga<S> {
             }
             if history.len() >= cfg.generations {
                 break StopReason::GenerationLimit;
+            }
+            if cfg
+                .time_limit_s
+                .is_some_and(|t| started.elapsed().as_secs_f64() >= t)
+            {
+                break StopReason::TimeLimit;
             }
 
             generation += 1;

@@ -12,6 +12,8 @@ pub enum StopReason {
     Stagnation,
     /// [`crate::GaConfig::generations`] generations ran.
     GenerationLimit,
+    /// [`crate::GaConfig::time_limit_s`] passed.
+    TimeLimit,
 }
 
 /// One evaluated member of a population.

@@ -294,3 +294,31 @@ fn normalised_cost_with_infeasible_individuals() -> Result<(), GaError> {
     assert!((2.0..2.5).contains(&sum), "best {best:?}");
     Ok(())
 }
+
+/// A time limit stops the run after the first generation that ends past it, and says so;
+/// without one the same run goes to its generation limit.
+#[test]
+fn a_time_limit_stops_the_run_and_says_so() -> Result<(), GaError> {
+    let base = GaConfig {
+        population: 10,
+        generations: 300,
+        seed: 4,
+        ..GaConfig::default()
+    };
+    let limited = GaConfig {
+        time_limit_s: Some(1e-9),
+        ..base.clone()
+    };
+    let out = Ga::new(onemax_space(30)?, limited)?.run(ones)?;
+    assert_eq!(out.stop, StopReason::TimeLimit);
+    assert_eq!(out.history.len(), 1);
+    let full = Ga::new(onemax_space(30)?, base)?.run(ones)?;
+    assert_eq!(full.stop, StopReason::GenerationLimit);
+    assert_eq!(full.history.len(), 300);
+    let bad = GaConfig {
+        time_limit_s: Some(f64::NAN),
+        ..GaConfig::default()
+    };
+    assert!(bad.validate().is_err());
+    Ok(())
+}

@@ -152,6 +152,10 @@ pub struct OptimiserConfig {
     pub weights: [f64; 3],
     /// Seed.
     pub seed: u64,
+    /// Wall-time limit of the GA, seconds (`None`: the generations alone bound it; see
+    /// [`genetic::GaConfig::time_limit_s`]).
+    #[serde(default)]
+    pub time_limit_s: Option<f64>,
 }
 
 impl OptimiserConfig {
@@ -162,6 +166,7 @@ impl OptimiserConfig {
             generations: sc.planner.generations,
             weights: sc.planner.weights,
             seed: sc.seed,
+            time_limit_s: None,
         }
     }
 }
@@ -453,6 +458,7 @@ impl<'a> Optimiser<'a> {
             generations: config.generations,
             seed: config.seed,
             mutation_rate: (1.0 / layout.len_bits() as f64).max(0.01),
+            time_limit_s: config.time_limit_s,
             ..GaConfig::default()
         };
         let ga = Ga::new(space, ga_cfg).map_err(|e| PlanError::Ga(e.to_string()))?;
