@@ -59,6 +59,15 @@ enum Command {
 }
 
 fn main() {
+    // Output piped into a reader that stops early (`autopark net ... | head`) should end
+    // the program quietly, as it does any Unix tool, not panic in `println!`: restore the
+    // default SIGPIPE action that the Rust runtime replaces with "ignore".
+    #[cfg(unix)]
+    // SAFETY: called first thing in main, before any thread exists; SIG_DFL is a valid
+    // disposition for SIGPIPE.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     let result: Result<()> = match cli.command {
         Command::Check(a) => check::run(a),

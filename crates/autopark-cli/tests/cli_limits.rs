@@ -141,3 +141,31 @@ fn with_a_time_limit_a_large_ga_runs_and_stops_by_it() {
         "--time-limit-s",
     );
 }
+
+/// Output into a pipe whose reader stops early (`autopark net ... | head -1`) ends the
+/// program by SIGPIPE, as any Unix tool, and never with a panic.
+#[cfg(unix)]
+#[test]
+fn a_closed_output_pipe_is_no_panic() {
+    use std::io::Read;
+    use std::process::{Command, Stdio};
+    let out = tmp("cli_limits_pipe");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_autopark"))
+        .args([
+            "net",
+            repo("scenarios/paper-lot.toml").to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the autopark binary runs");
+    let mut first = [0u8; 16];
+    let mut stdout = child.stdout.take().expect("piped stdout");
+    stdout.read_exact(&mut first).expect("some output");
+    drop(stdout);
+    let o = child.wait_with_output().expect("the process ends");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+}
