@@ -33,6 +33,11 @@ cmd="autopark net scenarios/paper-lot.toml"
 "$bin" net "$here/scenarios/paper-lot.toml" --out "$out/net-lot" > "$out/net-lot.txt"
 show "paper-lot net" "$(grep -E '^(places|transitions) \(' "$out/net-lot.txt" | sed 's/:.*//' | paste -sd' ') , $(grep '^reachable' "$out/net-lot.txt")" "$cmd"
 
+for w in 1,1,1 1,10,1; do
+  p=$("$bin" plan "$here/scenarios/paper-lot.toml" --weights "$w" --out "$out/plan-$w")
+  show "GA weights $w on paper-lot" "$(echo "$p" | grep -E '^(space|length D|gear runs)' | sed 's/  */ /g' | paste -sd';')" "autopark plan scenarios/paper-lot.toml --weights $w"
+done
+
 cmd="autopark drive --start 20,30,-50 --goal 50,70,60"
 d=$("$bin" drive --start 20,30,-50 --goal 50,70,60 --out "$out/drive")
 show "goal seeking, unoptimised controller" "$(echo "$d" | grep -E '^(final error|E \(Eq. 17\))' | sed 's/  */ /g' | paste -sd';')" "$cmd"

@@ -332,7 +332,7 @@ fn fig25_plans(p: &Paper) -> Result<Entry> {
     let dir = |n: &str| p.dir(n);
     println!("[7/8] Figs. 25-28: GA path planning on the lot (20 x 50)");
     let mut nums25 = String::new();
-    for (tag, weights) in [("equal", "1,1,1"), ("gears", "1,4,1")] {
+    for (tag, weights) in [("equal", "1,1,1"), ("gears", "1,10,1")] {
         let d = dir(&format!("fig25-plan-{tag}"));
         crate::plan::run(sub(&words(&[
             &scen("paper-lot.toml"),
@@ -360,7 +360,7 @@ fn fig25_plans(p: &Paper) -> Result<Entry> {
     Ok(Entry {
         paper: "Figs. 25-28",
         what: "the chosen path on the lot and fitness / D / N_g / phi per generation (equal weights, and N_g emphasised as Fig. 26)",
-        command: format!("autopark plan {} --weights 1,1,1 | 1,4,1", scen("paper-lot.toml")),
+        command: format!("autopark plan {} --weights 1,1,1 | 1,10,1", scen("paper-lot.toml")),
         images: vec!["fig25-plan-equal/plan.png".into(), "fig25-plan-equal/convergence.png".into(), "fig25-plan-gears/plan.png".into(), "fig25-plan-gears/convergence.png".into()],
         links: vec!["fig25-plan-equal/plan.json".into(), "fig25-plan-equal/history.csv".into()],
         numbers: nums25,

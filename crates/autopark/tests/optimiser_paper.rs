@@ -60,9 +60,21 @@ fn kernel_routes_then_ga_weights_and_a_taken_space() {
     assert!(!routes.is_empty());
     let equal = plan_with(&sc, &caches, sc.start, &routes, [1.0, 1.0, 1.0]);
     assert!(sc.space(&equal.space).is_some_and(|s| !s.occupied));
-    // Emphasising N_g (the paper's Fig. 26) never gives more gear changes.
+    // Emphasising N_g (the paper's Fig. 26) never gives more gear runs; weighted ten
+    // times it changes the choice here: S5 with N_g 3 becomes S4 with N_g 2, a longer
+    // path (measured: 19.07 m and 37.34 m).
     let gears = plan_with(&sc, &caches, sc.start, &routes, [1.0, 4.0, 1.0]);
     assert!(gears.objectives.gear_changes <= equal.objectives.gear_changes);
+    let tenfold = plan_with(&sc, &caches, sc.start, &routes, [1.0, 10.0, 1.0]);
+    assert_eq!(
+        (equal.space.as_str(), equal.objectives.gear_changes),
+        ("S5", 3)
+    );
+    assert_eq!(
+        (tenfold.space.as_str(), tenfold.objectives.gear_changes),
+        ("S4", 2)
+    );
+    assert!(tenfold.objectives.length_m > equal.objectives.length_m);
     // With the chosen (nearest) space taken, the kernel and the GA go to another one.
     let mut taken = sc.clone();
     if let Some(s) = taken.spaces.iter_mut().find(|s| s.id == equal.space) {
