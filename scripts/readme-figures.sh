@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Prints every figure of the README's "Results" table, each with the command that made it,
 # so that the README can be checked against the code of the same commit (and drift seen).
-# Release build; about a minute on two cores. Figures of the Reliability and Performance
+# Release build; about two minutes on two cores (the smallest-space bisection is most of it). Figures of the Reliability and Performance
 # sections take hours or an idle machine: their commands are printed, not run.
 #
 #   scripts/readme-figures.sh [BIN]      # BIN defaults to target/release/autopark
@@ -53,6 +53,8 @@ import re, sys
 html = open(sys.argv[1]).read()
 row = re.search(r'<td>Fig\. 22</td>.*?</td><td>(.*?)</td>', html, re.S)
 print(f'{"reverse tracking of the quintic (Fig. 22)":58s} {row.group(1) if row else "?"}')
+row = re.search(r'<td>Figs\. 6-7</td>.*?</td><td>(.*?)</td>', html, re.S)
+print(f'{"regions of S2 in paper-single-space (Fig. 6), 0.1 m cells":58s} {row.group(1) if row else "?"}')
 PY
 printf '%-58s   $ %s\n' "" "$cmd"
 python3 - <<'PY'
@@ -100,7 +102,11 @@ for c in 1 2 3; do
 done
 
 echo
+echo "The smallest parallel space each family enters:"
+echo "  $ cargo run --release -p autopark --example min_space"
+(cd "$here" && cargo run -q --release -p autopark --example min_space)
+
+echo
 echo "Not run here (hours, or an idle machine):"
 echo "  $ autopark batch scenarios/paper-lot.toml --runs 10000 --random-start --random-occupancy 0.5 --events-rate 0.3"
-echo "  $ cargo run --release -p autopark --example min_space"
 echo "  $ cargo bench -p autopark (regions, lot_net, controller, plan, hybrid_astar, tuning), -p fuzzy, -p genetic, -p petri, -p reeds_shepp"
