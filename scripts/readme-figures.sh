@@ -46,17 +46,17 @@ cmd="autopark tune --generations 50"
 t=$("$bin" tune --generations 50 --out "$out/tune")
 show "GA tuning, population 20, 50 generations, seed 1" "$(echo "$t" | grep -E '^(before|after)' | sed 's/  */ /g' | paste -sd';')" "$cmd"
 
-cmd="autopark paper (Fig. 22 row of index.html)"
 "$bin" paper --out "$out/paper" > /dev/null
 python3 - "$out/paper/index.html" <<'PY'
 import re, sys
 html = open(sys.argv[1]).read()
 row = re.search(r'<td>Fig\. 22</td>.*?</td><td>(.*?)</td>', html, re.S)
 print(f'{"reverse tracking of the quintic (Fig. 22)":58s} {row.group(1) if row else "?"}')
+print(f'{"":58s}   $ autopark paper (the Fig. 22 row of index.html)')
 row = re.search(r'<td>Figs\. 6-7</td>.*?</td><td>(.*?)</td>', html, re.S)
 print(f'{"regions of S2 in paper-single-space (Fig. 6), 0.1 m cells":58s} {row.group(1) if row else "?"}')
+print(f'{"":58s}   $ autopark paper (the Figs. 6-7 row of index.html)')
 PY
-printf '%-58s   $ %s\n' "" "$cmd"
 python3 - <<'PY'
 # The reference quintic of the (8, 6.5) case: its largest curvature, by a dense scan of
 # Eq. 8 on Eq. 6 (independent of the Rust code).

@@ -41,6 +41,11 @@ pub struct Args {
     out: PathBuf,
 }
 
+/// Most closed-loop runs one tuning may ask for (population x generations): about three
+/// minutes at about 4 ms a run (the tuning benchmark: 1000 runs in 4 s); the paper's GA
+/// asks for 20 x 50 = 1000.
+pub const MAX_TUNING_EVALUATIONS: usize = 50_000;
+
 const BEFORE: RGBColor = RGBColor(200, 80, 30);
 const AFTER: RGBColor = RGBColor(30, 80, 200);
 
@@ -51,6 +56,15 @@ pub fn run(args: Args) -> Result<()> {
     }
     if args.generations < 1 {
         bail!("--generations {}: must be at least 1", args.generations);
+    }
+    // Each evaluation is a whole closed-loop run (about 4 ms on the paper's case).
+    let evaluations = args.population.saturating_mul(args.generations);
+    if evaluations > MAX_TUNING_EVALUATIONS {
+        bail!(
+            "--population {} x --generations {} = {evaluations} closed-loop runs: must be at most {MAX_TUNING_EVALUATIONS}",
+            args.population,
+            args.generations
+        );
     }
     let g = &args.goal;
     let paper = (g.start.is_none() && g.goal.is_none()).then(paper_case);

@@ -169,3 +169,21 @@ fn a_closed_output_pipe_is_no_panic() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!err.contains("panicked"), "{err}");
 }
+
+#[test]
+fn a_tuning_past_its_run_budget_is_refused() {
+    let out = tmp("cli_limits_tune");
+    refused(
+        &[
+            "tune",
+            "--population",
+            "100000",
+            "--generations",
+            "1000000",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &out,
+        &["--population 100000", "at most 50000"],
+    );
+}
