@@ -57,8 +57,7 @@ struct ExportArgs {
 
 /// Reads an engine; errors name the file and (from the parser) the line.
 pub fn load_engine(path: &Path) -> Result<Engine> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let text = crate::files::read_text(path, "reading")?;
     let is_fcl = path
         .extension()
         .and_then(|e| e.to_str())

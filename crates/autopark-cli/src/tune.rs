@@ -35,6 +35,10 @@ pub struct Args {
     /// GA seed.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Stop the GA after the first generation that ends past this many seconds of wall
+    /// time (then population x generations may exceed the run budget).
+    #[arg(long)]
+    time_limit_s: Option<f64>,
     /// Output directory: controller.fll (load it with --controller), tuning.csv,
     /// trajectories.png, membership.png, responses.png.
     #[arg(long, default_value = "out/tune")]
@@ -58,10 +62,15 @@ pub fn run(args: Args) -> Result<()> {
         bail!("--generations {}: must be at least 1", args.generations);
     }
     // Each evaluation is a whole closed-loop run (about 4 ms on the paper's case).
+    if let Some(t) = args.time_limit_s {
+        if !(t.is_finite() && t > 0.0) {
+            bail!("--time-limit-s {t}: must be finite and > 0");
+        }
+    }
     let evaluations = args.population.saturating_mul(args.generations);
-    if evaluations > MAX_TUNING_EVALUATIONS {
+    if evaluations > MAX_TUNING_EVALUATIONS && args.time_limit_s.is_none() {
         bail!(
-            "--population {} x --generations {} = {evaluations} closed-loop runs: must be at most {MAX_TUNING_EVALUATIONS}",
+            "--population {} x --generations {} = {evaluations} closed-loop runs: must be at most {MAX_TUNING_EVALUATIONS} (or give --time-limit-s)",
             args.population,
             args.generations
         );
@@ -74,6 +83,7 @@ pub fn run(args: Args) -> Result<()> {
     opts.ga.population = args.population;
     opts.ga.generations = args.generations;
     opts.ga.seed = args.seed;
+    opts.ga.time_limit_s = args.time_limit_s;
     opts.drive.dt_secs = setup.dt_secs;
     let case = TuningCase {
         start: setup.start,
@@ -97,6 +107,13 @@ pub fn run(args: Args) -> Result<()> {
     }
     let outcome = outcome.context("tuning")?;
     let secs = t0.elapsed().as_secs_f64();
+    if outcome.stop == genetic::StopReason::TimeLimit {
+        println!(
+            "stopped       by --time-limit-s after {} of {} generations",
+            outcome.history.len(),
+            args.generations
+        );
+    }
 
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating {}", args.out.display()))?;

@@ -187,3 +187,40 @@ fn a_tuning_past_its_run_budget_is_refused() {
         &["--population 100000", "at most 50000"],
     );
 }
+
+#[test]
+fn a_file_past_the_size_bound_is_refused_unread() {
+    let dir = tmp("cli_limits_file");
+    std::fs::create_dir_all(&dir).unwrap();
+    let huge = dir.join("huge.toml");
+    // A sparse file: 65 MiB long, no disk written.
+    std::fs::File::create(&huge)
+        .unwrap()
+        .set_len(65 << 20)
+        .unwrap();
+    let o = autopark(&["check", huge.to_str().unwrap()]);
+    fails_naming(&o, "huge.toml");
+    fails_naming(&o, "at most 67108864 bytes");
+}
+
+#[test]
+fn with_a_time_limit_a_large_tuning_runs_and_stops_by_it() {
+    let out = tmp("cli_limits_tune_time");
+    let o = autopark(&[
+        "tune",
+        "--population",
+        "4",
+        "--generations",
+        "1000000",
+        "--time-limit-s",
+        "0.3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains("stopped       by --time-limit-s after"),
+        "{stdout}"
+    );
+}
