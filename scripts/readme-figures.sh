@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Prints every figure of the README's "Results" table, each with the command that made it,
 # so that the README can be checked against the code of the same commit (and drift seen).
-# Release build; about two minutes on two cores (the smallest-space bisection is most of it). Figures of the Reliability and Performance
+# Release build; about two minutes on two cores (the smallest-space bisection is most of it).
+# ALL=1 also runs the 10000-run batch and every benchmark (about 15 minutes more). Figures of the Reliability and Performance
 # sections take hours or an idle machine: their commands are printed, not run.
 #
 #   scripts/readme-figures.sh [BIN]      # BIN defaults to target/release/autopark
@@ -106,7 +107,24 @@ echo "The smallest parallel space each family enters:"
 echo "  $ cargo run --release -p autopark --example min_space"
 (cd "$here" && cargo run -q --release -p autopark --example min_space)
 
+if [ "${ALL:-}" != 1 ]; then
+  echo
+  echo "Reliability and Performance figures: run with ALL=1 (about 15 minutes; timings want"
+  echo "an otherwise idle machine):"
+  echo "  $ autopark batch scenarios/paper-lot.toml --runs 10000 --random-start --random-occupancy 0.5 --events-rate 0.3"
+  echo "  $ cargo bench --workspace"
+  exit 0
+fi
+
 echo
-echo "Not run here (hours, or an idle machine):"
+echo "Reliability:"
 echo "  $ autopark batch scenarios/paper-lot.toml --runs 10000 --random-start --random-occupancy 0.5 --events-rate 0.3"
-echo "  $ cargo bench -p autopark (regions, lot_net, controller, plan, hybrid_astar, tuning), -p fuzzy, -p genetic, -p petri, -p reeds_shepp"
+"$bin" batch "$here/scenarios/paper-lot.toml" --runs 10000 --random-start --random-occupancy 0.5 \
+  --events-rate 0.3 --out "$out/batch" 2>/dev/null | sed 's/^/  /'
+
+echo
+echo "Performance (criterion means):"
+echo "  $ cargo bench --workspace"
+(cd "$here" && cargo bench --workspace 2>/dev/null) | awk '
+  /^[A-Za-z0-9_\/ .()-]+$/ && !/^(Benchmarking|Found|Gnuplot|running|test )/ { name = $0 }
+  /time: *\[/ { sub(/^ +/, ""); print "  " (name != "" ? name ": " : "") $0; name = "" }'
