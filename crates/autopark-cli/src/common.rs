@@ -143,3 +143,33 @@ pub fn setup(
 pub fn show(p: Pose) -> String {
     format!("({:.2}, {:.2}, {:.1} deg)", p.x, p.y, p.theta.to_degrees())
 }
+
+/// Checks a GA's size arguments: population at least 2, generations at least 1, a time
+/// limit finite and positive, and population x generations within `max` evaluations
+/// (`what` names one) unless a time limit bounds the work instead.
+pub fn check_ga_size(
+    population: usize,
+    generations: usize,
+    time_limit_s: Option<f64>,
+    max: usize,
+    what: &str,
+) -> Result<()> {
+    if population < 2 {
+        bail!("--population {population}: must be at least 2");
+    }
+    if generations < 1 {
+        bail!("--generations {generations}: must be at least 1");
+    }
+    if let Some(t) = time_limit_s {
+        if !(t.is_finite() && t > 0.0) {
+            bail!("--time-limit-s {t}: must be finite and > 0");
+        }
+    }
+    let n = population.saturating_mul(generations);
+    if n > max && time_limit_s.is_none() {
+        bail!(
+            "--population {population} x --generations {generations} = {n} {what}: must be at most {max} (or give --time-limit-s)"
+        );
+    }
+    Ok(())
+}

@@ -105,26 +105,14 @@ fn config(args: &Args, sc: &Scenario) -> Result<OptimiserConfig> {
     if let Some(s) = args.seed {
         cfg.seed = s;
     }
-    if cfg.population < 2 {
-        bail!("--population {}: must be at least 2", cfg.population);
-    }
-    if cfg.generations < 1 {
-        bail!("--generations {}: must be at least 1", cfg.generations);
-    }
-    if let Some(t) = args.time_limit_s {
-        if !(t.is_finite() && t > 0.0) {
-            bail!("--time-limit-s {t}: must be finite and > 0");
-        }
-        cfg.time_limit_s = Some(t);
-    }
-    let evaluations = cfg.population.saturating_mul(cfg.generations);
-    if evaluations > MAX_GA_EVALUATIONS && cfg.time_limit_s.is_none() {
-        bail!(
-            "--population {} x --generations {} = {evaluations} evaluations: must be at most {MAX_GA_EVALUATIONS} (or give --time-limit-s)",
-            cfg.population,
-            cfg.generations
-        );
-    }
+    cfg.time_limit_s = args.time_limit_s;
+    crate::common::check_ga_size(
+        cfg.population,
+        cfg.generations,
+        cfg.time_limit_s,
+        MAX_GA_EVALUATIONS,
+        "evaluations",
+    )?;
     Ok(cfg)
 }
 

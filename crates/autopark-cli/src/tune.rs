@@ -5,7 +5,7 @@
 use crate::common::{setup, show, GoalArgs};
 use crate::drive::{draw_responses, draw_trajectories, drive_run};
 use crate::plot::pe;
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use autopark::control::tuning::{tune, TuningCase, TuningOptions};
 use autopark::model::vehicle::Pose;
 use fuzzy::{Engine, Term};
@@ -55,26 +55,14 @@ const AFTER: RGBColor = RGBColor(30, 80, 200);
 
 /// `autopark tune`.
 pub fn run(args: Args) -> Result<()> {
-    if args.population < 2 {
-        bail!("--population {}: must be at least 2", args.population);
-    }
-    if args.generations < 1 {
-        bail!("--generations {}: must be at least 1", args.generations);
-    }
     // Each evaluation is a whole closed-loop run (about 4 ms on the paper's case).
-    if let Some(t) = args.time_limit_s {
-        if !(t.is_finite() && t > 0.0) {
-            bail!("--time-limit-s {t}: must be finite and > 0");
-        }
-    }
-    let evaluations = args.population.saturating_mul(args.generations);
-    if evaluations > MAX_TUNING_EVALUATIONS && args.time_limit_s.is_none() {
-        bail!(
-            "--population {} x --generations {} = {evaluations} closed-loop runs: must be at most {MAX_TUNING_EVALUATIONS} (or give --time-limit-s)",
-            args.population,
-            args.generations
-        );
-    }
+    crate::common::check_ga_size(
+        args.population,
+        args.generations,
+        args.time_limit_s,
+        MAX_TUNING_EVALUATIONS,
+        "closed-loop runs",
+    )?;
     let g = &args.goal;
     let paper = (g.start.is_none() && g.goal.is_none()).then(paper_case);
     let setup = setup(g.scenario.as_deref(), g.start, g.goal, g.reverse, paper)?;

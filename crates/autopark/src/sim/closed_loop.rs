@@ -239,10 +239,16 @@ impl<'a> ClosedLoop<'a> {
             .enumerate()
             .flat_map(|(k, seg)| seg.steps.iter().map(move |st| (k, st)))
             .collect::<Vec<_>>();
+        // The world changes only when an event applies: built once, rebuilt after events.
+        let mut w = self.lot.world(self.scenario);
         for (i, &(segment, st)) in tagged.iter().enumerate() {
             let abs_t = self.t + st.t;
             last_t = st.t;
+            let applied = self.events.len();
             let mut interrupt = self.apply_due_events(abs_t, st.pose, plan);
+            if self.events.len() != applied {
+                w = self.lot.world(self.scenario);
+            }
             if let Some(last) = self.markings.last() {
                 let now = self.marking_at(st.pose);
                 if now != last.tokens {
@@ -252,7 +258,6 @@ impl<'a> ClosedLoop<'a> {
                     });
                 }
             }
-            let w = self.lot.world(self.scenario);
             // Safety stop: if the motion to the next step would touch anything (a car
             // parked since the plan was made, or the car off its path under faults), the
             // car stops here, before the contact, and plans again.
