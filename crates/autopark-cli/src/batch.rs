@@ -3,10 +3,10 @@
 
 use crate::plot::init_font;
 use anyhow::{bail, Context, Result};
+use autopark::model::plant::Noise;
 use autopark::sim::batch::{
     run_batch, summarise, BatchConfig, BatchError, BatchRow, BatchSummary, CacheStrategy,
 };
-use autopark::sim::faults::Noise;
 use plotters::prelude::*;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -46,6 +46,8 @@ pub struct Args {
     /// Controller FLL file (default: the scenario's, else the shipped one).
     #[arg(long)]
     controller: Option<PathBuf>,
+    #[command(flatten)]
+    plant: crate::common::PlantArgs,
     /// Output directory.
     #[arg(long, default_value = "out/batch")]
     out: PathBuf,
@@ -104,6 +106,8 @@ pub fn run(args: Args) -> Result<()> {
         runs: args.runs,
         seed: args.seed,
         noise: parse_noise(&args.noise)?,
+        plant: Some(args.plant.plant_or(sc.plant)?),
+        guard: !args.plant.no_guard,
         random_start: args.random_start,
         random_occupancy: args.random_occupancy,
         events_rate: args.events_rate,

@@ -173,3 +173,35 @@ pub fn check_ga_size(
     }
     Ok(())
 }
+
+/// The car a simulated run drives and whether the safety guard is on: shared by `run`,
+/// `demo`, `batch` and `tpcap`.
+#[derive(clap::Args, Clone, Debug, Default)]
+pub struct PlantArgs {
+    /// The car driven: `ideal` (the planner's own model), `realistic` or `harsh`
+    /// (default: the scenario's [plant] table, which defaults to realistic).
+    #[arg(long)]
+    pub plant: Option<String>,
+    /// Run without the safety guard that stops the car before a motion that would
+    /// touch: what planning and control do alone.
+    #[arg(long)]
+    pub no_guard: bool,
+}
+
+impl PlantArgs {
+    /// The plant asked for, or `default` when none was.
+    pub fn plant_or(
+        &self,
+        default: autopark::model::plant::PlantParams,
+    ) -> Result<autopark::model::plant::PlantParams> {
+        match &self.plant {
+            None => Ok(default),
+            Some(name) => autopark::model::plant::PlantParams::preset(name).ok_or_else(|| {
+                anyhow::anyhow!(
+                    "argument `--plant` = `{name}`: expected one of {}",
+                    autopark::model::plant::PRESETS.join(", ")
+                )
+            }),
+        }
+    }
+}

@@ -383,7 +383,7 @@ fn movies(p: &Paper) -> Result<Entry> {
         let sc = p.load(name)?;
         let mut ctrl = TwoStageController::paper_unoptimised();
         let d = p.out.join(format!("movie{}", i + 1));
-        let r = crate::run::run_scenario(&sc, &mut ctrl, &d)?;
+        let r = crate::run::run_scenario(&sc, &mut ctrl, &d, true)?;
         let _ = write!(
             nums_m,
             "movie {}: {:?} in {} after {} re-plan(s), {} gear runs, {:.1} m, {} collisions, final {:.3} m / {:.2} deg; ",
@@ -470,7 +470,7 @@ fn fig22(path: &Path) -> Result<String> {
             start,
             &reference,
             &TrackOptions::default(),
-            &mut autopark::control::Ideal,
+            &mut autopark::control::Ideal::default(),
         )
         .map_err(|e| anyhow!("{e}"))?;
         let mut c2 = TwoStageController::paper_unoptimised();
@@ -480,7 +480,7 @@ fn fig22(path: &Path) -> Result<String> {
             start,
             &reference,
             &TrackOptions::feed_forward(),
-            &mut autopark::control::Ideal,
+            &mut autopark::control::Ideal::default(),
         )
         .map_err(|e| anyhow!("{e}"))?;
         let _ = write!(

@@ -28,6 +28,8 @@ pub struct RunArgs {
     /// Output directory.
     #[arg(long, default_value = "out/run")]
     out: PathBuf,
+    #[command(flatten)]
+    plant: crate::common::PlantArgs,
 }
 
 /// Arguments of `autopark demo`.
@@ -36,6 +38,8 @@ pub struct DemoArgs {
     /// Output directory.
     #[arg(long, default_value = "out/demo")]
     out: PathBuf,
+    #[command(flatten)]
+    plant: crate::common::PlantArgs,
 }
 
 /// The route source the CLI uses: the lot's Petri net kernel.
@@ -45,10 +49,18 @@ pub fn route_source(sc: &Scenario) -> Result<Box<dyn RouteSource>> {
     Ok(Box::new(k))
 }
 
-/// Runs a scenario and writes `run.json`, `trajectory.csv` and `report.html`.
-pub fn run_scenario(sc: &Scenario, ctrl: &mut TwoStageController, out: &Path) -> Result<RunRecord> {
+/// Runs a scenario (with the safety guard when `guard`) and writes `run.json`,
+/// `trajectory.csv` and `report.html`.
+pub fn run_scenario(
+    sc: &Scenario,
+    ctrl: &mut TwoStageController,
+    out: &Path,
+    guard: bool,
+) -> Result<RunRecord> {
     let mut source = route_source(sc)?;
-    let record = simulate(sc, ctrl, source.as_mut(), &SimOptions::from_scenario(sc));
+    let mut opts = SimOptions::from_scenario(sc);
+    opts.guard = guard;
+    let record = simulate(sc, ctrl, source.as_mut(), &opts);
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let json = out.join("run.json");
     std::fs::write(&json, serde_json::to_string_pretty(&record)?)
@@ -96,6 +108,10 @@ pub fn print_summary(r: &RunRecord, out: &Path) {
     println!("length      {:.2} m", r.length_m);
     println!("collisions  {}", r.collisions);
     println!(
+        "guard stops {} (motions that touched: {})",
+        r.guard_stops, r.touching_motions
+    );
+    println!(
         "final error {:.3} m, {:.2} deg",
         r.final_error_m, r.final_error_deg
     );
@@ -113,20 +129,22 @@ pub fn run(args: RunArgs) -> Result<()> {
     if let Some(s) = args.seed {
         sc.seed = s;
     }
+    sc.plant = args.plant.plant_or(sc.plant)?;
     let mut ctrl = crate::files::controller(args.controller.as_deref(), Some(&sc))?;
-    let r = run_scenario(&sc, &mut ctrl, &args.out)?;
+    let r = run_scenario(&sc, &mut ctrl, &args.out, !args.plant.no_guard)?;
     print_summary(&r, &args.out);
     Ok(())
 }
 
 /// `autopark demo`: the paper's movie 3.
 pub fn demo(args: DemoArgs) -> Result<()> {
-    let sc = autopark::io::scenario_toml::parse(
+    let mut sc = autopark::io::scenario_toml::parse(
         DEMO_SCENARIO,
         "scenarios/movie3-space-taken-while-driving.toml (built in)",
     )?;
+    sc.plant = args.plant.plant_or(sc.plant)?;
     let mut ctrl = TwoStageController::paper_unoptimised();
-    let r = run_scenario(&sc, &mut ctrl, &args.out)?;
+    let r = run_scenario(&sc, &mut ctrl, &args.out, !args.plant.no_guard)?;
     print_summary(&r, &args.out);
     Ok(())
 }

@@ -25,6 +25,12 @@ pub struct Args {
     /// when a search fails).
     #[arg(long, default_value_t = 10.0)]
     pub max_time: f64,
+    /// The car driven: `ideal`, `realistic` (default) or `harsh`.
+    #[arg(long, default_value = "realistic")]
+    pub plant: String,
+    /// Seed of the plant's noise.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
 }
 
 /// Runs the command.
@@ -37,6 +43,12 @@ pub fn run(a: Args) -> Result<()> {
         ..SolveOptions::default()
     };
     opts.search.max_time_s = a.max_time;
+    opts.plant = crate::common::PlantArgs {
+        plant: Some(a.plant.clone()),
+        no_guard: false,
+    }
+    .plant_or(opts.plant)?;
+    opts.plant_seed = a.seed;
     let mut ctrl = TwoStageController::paper_unoptimised();
     let solved = solve(&case, &car, &mut ctrl, &opts)
         .with_context(|| format!("solving {}", a.case.display()))?;

@@ -11,6 +11,16 @@ use autopark::model::scenario::Scenario;
 use autopark::model::vehicle::Pose;
 use autopark::planning::route::{ConnectScope, RouteSource};
 use autopark::sim::{simulate, SimOptions};
+
+/// The scenario's options on the planner's own car with the safety guard off: these
+/// tests are about planning, the kernel and re-planning, measured on the ideal car, and
+/// their zero-contact assertions must not lean on the guard.
+fn unguarded(sc: &Scenario) -> SimOptions {
+    let mut o = SimOptions::from_scenario(sc);
+    o.set_plant(autopark::model::plant::PlantParams::ideal());
+    o.guard = false;
+    o
+}
 use std::collections::BTreeMap;
 
 fn load(name: &str) -> Scenario {
@@ -130,7 +140,7 @@ fn a_car_facing_away_parks_through_a_connection() {
     sc.start = facing_away();
     let mut ctrl = TwoStageController::paper_unoptimised();
     let mut kernel = KernelRoutes::new(&sc).unwrap();
-    let r = simulate(&sc, &mut ctrl, &mut kernel, &SimOptions::from_scenario(&sc));
+    let r = simulate(&sc, &mut ctrl, &mut kernel, &unguarded(&sc));
     println!(
         "{:?} {} {:?} route {:?} N_g {} D {:.2} err {:.3} m {:.2} deg plan {:.0} ms",
         r.outcome,
@@ -145,6 +155,7 @@ fn a_car_facing_away_parks_through_a_connection() {
     );
     assert_eq!(r.outcome, Outcome::Parked, "{}", r.reason);
     assert_eq!(r.collisions, 0);
+    assert_eq!(r.touching_motions, 0);
     assert!(r.plans[0].route[0].starts_with("connect_"));
     assert!(r.final_error_m <= 0.1 && r.final_error_deg <= 2.0);
 }
@@ -162,7 +173,7 @@ fn across_the_aisle_and_part_way_out_of_a_space_park_too() {
         let mut ctrl = TwoStageController::paper_unoptimised();
         let mut kernel = KernelRoutes::new(&sc).unwrap();
         assert!(kernel.is_off_aisle(start));
-        let r = simulate(&sc, &mut ctrl, &mut kernel, &SimOptions::from_scenario(&sc));
+        let r = simulate(&sc, &mut ctrl, &mut kernel, &unguarded(&sc));
         println!(
             "{start:?}: {:?} {} {:?} route {:?} N_g {} D {:.2}",
             r.outcome,
@@ -174,6 +185,7 @@ fn across_the_aisle_and_part_way_out_of_a_space_park_too() {
         );
         assert_eq!(r.outcome, Outcome::Parked, "{start:?}: {}", r.reason);
         assert_eq!(r.collisions, 0);
+        assert_eq!(r.touching_motions, 0);
         assert!(r.final_error_m <= 0.1 && r.final_error_deg <= 2.0);
     }
 }
@@ -191,6 +203,8 @@ fn connections_end_only_at_entries_clear_in_the_world_as_it_stands() {
         runs: 100,
         seed: 0,
         noise: Default::default(),
+        plant: Some(autopark::model::plant::PlantParams::ideal()),
+        guard: false,
         random_start: true,
         random_occupancy: Some(0.5),
         events_rate: 0.3,
@@ -204,6 +218,7 @@ fn connections_end_only_at_entries_clear_in_the_world_as_it_stands() {
         let row = run_one(&base, &cfg, index, &ctrl, &store, kernel.as_ref());
         assert_eq!(row.outcome, Outcome::Parked, "run {index}: {}", row.reason);
         assert_eq!(row.collisions, 0);
+        assert_eq!(row.touching_motions, 0);
     }
     // Run 9554 of the 10000-run batch: tracking into S2 stopped 0.232 m from the goal.
     // The car now plans again from there (connect_S2 -> park_S2) and parks.
@@ -243,11 +258,12 @@ fn starts_anywhere_with_any_heading_park_without_contact() {
             &sc,
             &mut ctrl,
             &mut k,
-            &SimOptions::from_scenario(&sc),
+            &unguarded(&sc),
             caches.clone(),
         );
         assert_eq!(r.outcome, Outcome::Parked, "{:?}: {}", sc.start, r.reason);
         assert_eq!(r.collisions, 0, "{:?}", sc.start);
+        assert_eq!(r.touching_motions, 0);
     }
 }
 

@@ -104,7 +104,7 @@ fn check_fig22(x_e: f64, y_e: f64, theta_deg: f64) {
         Pose::new(x_e, y_e, deg(theta_deg)),
         &path,
         &TrackOptions::default(),
-        &mut Ideal,
+        &mut Ideal::default(),
     )
     .unwrap();
     let steps = r.steps().count();
@@ -160,7 +160,7 @@ fn tracking_is_robust_around_the_paper_cases() {
                 Pose::new(x_e, y_e, deg(dth)),
                 &path,
                 &TrackOptions::default(),
-                &mut Ideal,
+                &mut Ideal::default(),
             )
             .unwrap();
             assert!(
@@ -200,7 +200,7 @@ fn multi_segment_path_stops_at_the_gear_change() {
         Pose::new(4.0, 4.0, 0.0),
         &path,
         &TrackOptions::default(),
-        &mut Ideal,
+        &mut Ideal::default(),
     )
     .unwrap();
     assert!(
@@ -262,5 +262,5 @@ fn bad_options_are_errors_not_panics() {
         look_ahead_m: -1.0,
         ..TrackOptions::default()
     };
-    assert!(track_path(&mut c, &v, p, &path, &bad, &mut Ideal).is_err());
+    assert!(track_path(&mut c, &v, p, &path, &bad, &mut Ideal::default()).is_err());
 }

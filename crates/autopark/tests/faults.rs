@@ -1,6 +1,7 @@
 //! Faults as tests: sensor noise, a steering-rate limit, the target space taken during
-//! the final reverse manoeuvre, and an obstacle appearing on the path ahead. Each run
-//! must end without a single step in contact, parked or failed with a reason.
+//! the final reverse manoeuvre, and an obstacle appearing on the path ahead, on the
+//! ideal car with the faults laid over it. Each run drives with the safety guard off and
+//! must end without a single step or motion in contact, parked or failed with a reason.
 //!
 //! Every test runs paper-lot, whose caches are built once for the file (they do not
 //! depend on the events or the faults: occupancy is the same in every test).
@@ -13,9 +14,9 @@ use autopark::io::run_record::{Outcome, RunRecord};
 use autopark::kernel::routes::KernelRoutes;
 use autopark::manoeuvre::cache::{space_caches, SpaceCache};
 use autopark::model::path::Gear;
+use autopark::model::plant::{Noise, PlantParams};
 use autopark::model::scenario::{Event, EventKind, Scenario};
 use autopark::model::vehicle::Pose;
-use autopark::sim::faults::Noise;
 use autopark::sim::{simulate_with_caches, SimOptions};
 use glam::DVec2;
 use std::sync::OnceLock;
@@ -39,8 +40,9 @@ fn run(sc: &Scenario, noise: Noise) -> RunRecord {
     let mut ctrl = TwoStageController::paper_unoptimised();
     let mut source = KernelRoutes::new(sc).expect("lot net");
     let mut opts = SimOptions::from_scenario(sc);
-    opts.noise = noise;
-    opts.noise_seed = 11;
+    opts.set_plant(PlantParams::ideal().with_noise(&noise));
+    opts.plant_seed = 11;
+    opts.guard = false;
     let r = simulate_with_caches(sc, &mut ctrl, &mut source, &opts, caches());
     println!(
         "{:?} `{}` space {:?} replans {} contacts {} err {:.3} m {:.2} deg events {:?}",
@@ -59,9 +61,12 @@ fn run(sc: &Scenario, noise: Noise) -> RunRecord {
     r
 }
 
-/// No contact, and either parked within the tolerance or failed with a reason.
+/// No contact (the guard is off), and either parked within the tolerance or failed with
+/// a reason.
 fn safe_end(r: &RunRecord) {
     assert_eq!(r.collisions, 0, "{:?}", r.events);
+    assert_eq!(r.touching_motions, 0, "{:?}", r.events);
+    assert_eq!(r.guard_stops, 0);
     match r.outcome {
         Outcome::Parked => assert!(r.reason.is_empty()),
         Outcome::Failed | Outcome::Timeout => assert!(!r.reason.is_empty()),

@@ -10,6 +10,16 @@ use autopark::model::scenario::{Event, EventKind, Scenario};
 use autopark::model::space::Entry;
 use autopark::planning::route::{ConnectScope, RouteSource};
 use autopark::sim::{simulate, SimOptions};
+
+/// The scenario's options on the planner's own car with the safety guard off: these
+/// tests are about planning, the kernel and re-planning, measured on the ideal car, and
+/// their zero-contact assertions must not lean on the guard.
+fn unguarded(sc: &Scenario) -> SimOptions {
+    let mut o = SimOptions::from_scenario(sc);
+    o.set_plant(autopark::model::plant::PlantParams::ideal());
+    o.guard = false;
+    o
+}
 use std::collections::BTreeMap;
 
 fn load() -> Scenario {
@@ -60,7 +70,7 @@ fn the_car_drives_into_a_forward_bay_in_one_run() {
     let sc = load();
     let mut ctrl = TwoStageController::paper_unoptimised();
     let mut kernel = KernelRoutes::new(&sc).unwrap();
-    let r = simulate(&sc, &mut ctrl, &mut kernel, &SimOptions::from_scenario(&sc));
+    let r = simulate(&sc, &mut ctrl, &mut kernel, &unguarded(&sc));
     println!(
         "{:?} {:?} N_g {} D {:.2} err {:.4} m {:.3} deg",
         r.outcome, r.space, r.gear_changes, r.length_m, r.final_error_m, r.final_error_deg
@@ -70,6 +80,7 @@ fn the_car_drives_into_a_forward_bay_in_one_run() {
     assert_eq!(space.entry, Entry::Forward);
     assert_eq!(r.gear_changes, 1, "one forward run");
     assert_eq!(r.collisions, 0);
+    assert_eq!(r.touching_motions, 0);
     assert!(r.final_error_m <= 0.1 && r.final_error_deg <= 2.0);
 }
 
@@ -113,7 +124,7 @@ fn the_target_bay_taken_while_driving_makes_it_replan() {
     let first = {
         let mut ctrl = TwoStageController::paper_unoptimised();
         let mut kernel = KernelRoutes::new(&sc).unwrap();
-        simulate(&sc, &mut ctrl, &mut kernel, &SimOptions::from_scenario(&sc))
+        simulate(&sc, &mut ctrl, &mut kernel, &unguarded(&sc))
     };
     let target = first.space.clone().unwrap();
     let mut sc2 = sc.clone();
@@ -123,12 +134,7 @@ fn the_target_bay_taken_while_driving_makes_it_replan() {
     });
     let mut ctrl = TwoStageController::paper_unoptimised();
     let mut kernel = KernelRoutes::new(&sc2).unwrap();
-    let r = simulate(
-        &sc2,
-        &mut ctrl,
-        &mut kernel,
-        &SimOptions::from_scenario(&sc2),
-    );
+    let r = simulate(&sc2, &mut ctrl, &mut kernel, &unguarded(&sc2));
     println!(
         "{target} taken: {:?} {:?} re-plans {}",
         r.outcome, r.space, r.replans
@@ -137,4 +143,5 @@ fn the_target_bay_taken_while_driving_makes_it_replan() {
     assert_ne!(r.space.as_deref(), Some(target.as_str()));
     assert_eq!(r.replans, 1);
     assert_eq!(r.collisions, 0);
+    assert_eq!(r.touching_motions, 0);
 }

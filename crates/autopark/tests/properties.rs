@@ -208,8 +208,8 @@ fn optimiser_plan_equal_on_one_and_two_threads() {
 #[test]
 fn batch_rows_equal_on_one_and_two_threads() {
     use autopark::control::TwoStageController;
+    use autopark::model::plant::Noise;
     use autopark::sim::batch::{run_batch, BatchConfig, CacheStrategy};
-    use autopark::sim::faults::Noise;
     let cfg = BatchConfig {
         runs: 2,
         seed: 21,
@@ -217,6 +217,8 @@ fn batch_rows_equal_on_one_and_two_threads() {
             pose_m: 0.01,
             ..Noise::default()
         },
+        plant: None,
+        guard: false,
         random_start: true,
         random_occupancy: Some(0.5),
         events_rate: 1.0,
@@ -240,5 +242,9 @@ fn batch_rows_equal_on_one_and_two_threads() {
         serde_json::to_string(&rows).expect("json")
     };
     assert_eq!(text(&one), text(&two));
-    assert!(one.iter().all(|r| r.collisions == 0), "{one:?}");
+    assert!(
+        one.iter()
+            .all(|r| r.collisions == 0 && r.touching_motions == 0 && r.guard_stops == 0),
+        "{one:?}"
+    );
 }

@@ -6,6 +6,16 @@ use autopark::kernel::routes::KernelRoutes;
 use autopark::model::scenario::Scenario;
 use autopark::sim::{simulate, SimOptions};
 
+/// The scenario's options on the planner's own car with the safety guard off: these
+/// tests are about planning, the kernel and re-planning, measured on the ideal car, and
+/// their zero-contact assertions must not lean on the guard.
+fn unguarded(sc: &Scenario) -> SimOptions {
+    let mut o = SimOptions::from_scenario(sc);
+    o.set_plant(autopark::model::plant::PlantParams::ideal());
+    o.guard = false;
+    o
+}
+
 fn load(name: &str) -> Scenario {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../scenarios")
@@ -21,7 +31,7 @@ fn run(name: &str) -> RunRecord {
     let sc = load(name);
     let mut ctrl = TwoStageController::paper_unoptimised();
     let mut kernel = KernelRoutes::new(&sc).unwrap();
-    let r = simulate(&sc, &mut ctrl, &mut kernel, &SimOptions::from_scenario(&sc));
+    let r = simulate(&sc, &mut ctrl, &mut kernel, &unguarded(&sc));
     println!(
         "{name}: {:?} {} space {:?} replans {} gears {} len {:.1} coll {} err {:.3} m {:.2} deg wall {:.0} ms events {:?}",
         r.outcome, r.reason, r.space, r.replans, r.gear_changes, r.length_m, r.collisions, r.final_error_m, r.final_error_deg, r.wall_ms,
@@ -32,6 +42,7 @@ fn run(name: &str) -> RunRecord {
 
 fn check_no_contact(r: &RunRecord) {
     assert_eq!(r.collisions, 0, "{:?}", r.events);
+    assert_eq!(r.touching_motions, 0);
 }
 
 #[test]
@@ -90,6 +101,7 @@ fn paper_lot_parks() {
     let r = run("paper-lot.toml");
     assert_eq!(r.outcome, Outcome::Parked);
     assert_eq!(r.collisions, 0);
+    assert_eq!(r.touching_motions, 0);
 }
 
 #[test]

@@ -3,17 +3,22 @@
 //! (Eqs. 16-18).
 
 pub mod goal_seek;
+pub mod plant;
 pub mod rules;
+pub mod speed_profile;
+pub mod steering_law;
 pub mod tracker;
 pub mod tuning;
 pub mod two_stage;
 
 pub use goal_seek::{objective_e, seek_goal, DriveOptions, Run, StepRecord, Tolerance};
+pub use plant::{ActuatorModel, Applied, Command, Ideal, Measurement, Plant};
 pub use rules::{
     combined_engine, distance_terms, rule_texts, seven_terms, ANGLE_RANGE_DEG, ANGLE_TERMS,
     DISTANCE_RANGE_M, DISTANCE_TERMS, PHI_RANGE_DEG, TABLE1, TABLE2,
 };
-pub use tracker::{track_path, Ideal, Plant, SegmentRun, TrackOptions, TrackRun};
+pub use steering_law::{SteeringLaw, BENCH_LAWS};
+pub use tracker::{track_path, SegmentRun, TrackOptions, TrackRun};
 pub use two_stage::{
     control_inputs, ControlInputs, ControllerError, StageOutputs, Steering, TwoStageController,
 };

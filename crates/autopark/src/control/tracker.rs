@@ -43,6 +43,9 @@
 //! the simulator drives with feed-forward.
 
 use super::goal_seek::{DriveOptions, StepRecord, Tolerance};
+use super::plant::{ActuatorModel, Command, Plant};
+use super::speed_profile::{braking_speed, SpeedProfile};
+use super::steering_law::{self, LawInput, SteeringLaw};
 use super::two_stage::{ControllerError, Steering, TwoStageController};
 use crate::model::angle::{heading_error, wrap_pi};
 use crate::model::path::{Gear, Path, Segment};
@@ -69,10 +72,22 @@ pub struct TrackOptions {
     pub max_corrections: usize,
     /// How far each correction drives away from the end before coming back, metres.
     pub correction_length_m: f64,
-    /// Steer by curvature feed-forward with the fuzzy controller as feedback (see the
-    /// module docs) instead of pure fuzzy pursuit.
+    /// The steering law ([`SteeringLaw::FuzzyPursuit`] runs the paper's own loop; every
+    /// other law the shared loop with the speed profile and steering stops).
+    #[serde(default = "pursuit")]
+    pub law: SteeringLaw,
+    /// The actuator response the controller assumes (none: the ideal car).
     #[serde(default)]
-    pub feed_forward: bool,
+    pub actuator: ActuatorModel,
+    /// Told to stop at this time (s from the start of the path): the car is brought to
+    /// rest from wherever it is then, and no later segment is driven. How the simulator
+    /// replays an event or a guard stop on a car that rolls on.
+    #[serde(default)]
+    pub cut_at_s: Option<f64>,
+}
+
+fn pursuit() -> SteeringLaw {
+    SteeringLaw::FuzzyPursuit
 }
 
 impl Default for TrackOptions {
@@ -85,7 +100,9 @@ impl Default for TrackOptions {
             heading_point_fraction: 0.0,
             max_corrections: 4,
             correction_length_m: 4.0,
-            feed_forward: false,
+            law: SteeringLaw::FuzzyPursuit,
+            actuator: ActuatorModel::default(),
+            cut_at_s: None,
         }
     }
 }
@@ -95,34 +112,16 @@ impl TrackOptions {
     /// simulator drives plans with (a drive that ends outside tolerance plans again
     /// instead of correcting).
     pub fn feed_forward() -> Self {
+        Self::with_law(SteeringLaw::FuzzyFf)
+    }
+
+    /// The simulator's settings (no end corrections) with another steering law.
+    pub fn with_law(law: SteeringLaw) -> Self {
         TrackOptions {
-            feed_forward: true,
+            law,
             max_corrections: 0,
             ..TrackOptions::default()
         }
-    }
-}
-
-/// The car as the tracker meets it: the pose its sensor reports and the steering its
-/// wheels take for a command. The motion itself is Eq. 1 ([`Vehicle::step_exact`]).
-pub trait Plant {
-    /// The pose as measured, for the true pose `pose`.
-    fn measure(&mut self, pose: Pose) -> Pose;
-    /// The steering the wheels take for the command `phi_cmd_rad` over a step of
-    /// `dt_secs`, within the lock `phi_max_rad`.
-    fn actuate(&mut self, phi_cmd_rad: f64, dt_secs: f64, phi_max_rad: f64) -> f64;
-}
-
-/// A plant that measures exactly and steers as commanded (within the lock).
-#[derive(Debug, Clone, Copy, Default)]
-pub struct Ideal;
-
-impl Plant for Ideal {
-    fn measure(&mut self, pose: Pose) -> Pose {
-        pose
-    }
-    fn actuate(&mut self, phi_cmd_rad: f64, _dt_secs: f64, phi_max_rad: f64) -> f64 {
-        phi_cmd_rad.clamp(-phi_max_rad, phi_max_rad)
     }
 }
 
@@ -150,8 +149,11 @@ pub struct SegmentRun {
 pub struct TrackRun {
     /// One entry per segment driven (stops early after a segment that failed).
     pub segments: Vec<SegmentRun>,
-    /// Whether every segment ended within its tolerance.
+    /// Whether the final stop is within the final tolerance as the car measures it (what
+    /// it decides on).
     pub reached: bool,
+    /// Whether it truly is (judged on the true pose).
+    pub reached_true: bool,
     /// Pose at the final stop.
     pub final_pose: Pose,
     /// Distance from the path's end at the final stop, metres.
@@ -211,6 +213,9 @@ pub fn track_path(
         runs.push(follow(
             ctrl, vehicle, &mut pose, &mut t, seg, tol, cruise, opts, plant,
         )?);
+        if cut(opts, t) {
+            break;
+        }
     }
     let end = path.end().unwrap_or(start);
     let final_gear = path.segments.last().map_or(Gear::Reverse, |s| s.gear);
@@ -224,7 +229,11 @@ pub fn track_path(
         )
     };
     let mut corrections = 0;
-    while !runs.is_empty() && !within(&pose) && corrections < opts.max_corrections {
+    while !runs.is_empty()
+        && !cut(opts, t)
+        && !within(&plant.measure(pose).pose)
+        && corrections < opts.max_corrections
+    {
         corrections += 1;
         // Back out along the end's line to a point `correction_length_m` from the end,
         // then drive the final gear back to the end along the same line.
@@ -244,8 +253,10 @@ pub fn track_path(
             runs.push(r);
         }
     }
+    let seen = plant.measure(pose).pose;
     Ok(TrackRun {
-        reached: !runs.is_empty() && within(&pose),
+        reached: !runs.is_empty() && within(&seen),
+        reached_true: !runs.is_empty() && within(&pose),
         max_deviation_m,
         final_pose: pose,
         final_distance_m: (end.position() - pose.position()).length(),
@@ -253,6 +264,11 @@ pub fn track_path(
         corrections,
         segments: runs,
     })
+}
+
+/// Whether the drive has been told to stop by time `t`.
+fn cut(opts: &TrackOptions, t: f64) -> bool {
+    opts.cut_at_s.is_some_and(|c| t >= c - 1e-9)
 }
 
 /// One gear run by the chosen steering law.
@@ -268,10 +284,10 @@ fn follow(
     opts: &TrackOptions,
     plant: &mut dyn Plant,
 ) -> Result<SegmentRun, ControllerError> {
-    if opts.feed_forward {
-        feed_forward_segment(ctrl, vehicle, pose, t, seg, tol, cruise, opts, plant)
-    } else {
+    if opts.law == SteeringLaw::FuzzyPursuit {
         pursue_segment(ctrl, vehicle, pose, t, seg, tol, cruise, opts, plant)
+    } else {
+        follow_segment(ctrl, vehicle, pose, t, seg, tol, cruise, opts, plant)
     }
 }
 
@@ -293,6 +309,7 @@ fn pursue_segment(
     let mut j = 0usize;
     let mut steps = Vec::new();
     let mut max_dev: f64 = 0.0;
+    let mut phi_cmd = 0.0;
     let goal_at = |s: f64| -> Pose {
         if opts.extend_past_end {
             seg.pose_along(s).unwrap_or(end)
@@ -312,7 +329,10 @@ fn pursue_segment(
         theta_e_rad: s.theta_e_rad,
     };
     for _ in 0..opts.drive.max_steps {
-        let seen = plant.measure(*pose);
+        if cut(opts, *t) {
+            break;
+        }
+        let seen = plant.measure(*pose).pose;
         let here = seen.position();
         max_dev = max_dev.max(seg.distance_to(pose.position()));
         let (s_car, _) = seg.project(here, &mut j, 60);
@@ -324,24 +344,46 @@ fn pursue_segment(
         let h = goal_at(s_car + opts.heading_point_fraction * opts.look_ahead_m);
         let goal = Pose::new(g.x, g.y, h.theta);
         let st = ctrl.steer(seen, goal, gear)?;
-        let phi = plant.actuate(st.phi_rad, opts.drive.dt_secs, vehicle.phi_max_rad);
         let remaining = (end.position() - here).length().min((len - s_car).max(0.0));
         let v = gear.sign() * opts.drive.speed_at(cruise, remaining);
-        steps.push(record(*pose, *t, phi, v, &st));
-        let next = vehicle.step_exact(*pose, v, phi, opts.drive.dt_secs);
-        *pose = Pose::new(next.x, next.y, wrap_pi(next.theta));
+        phi_cmd = st.phi_rad;
+        let cmd = Command {
+            phi_rad: phi_cmd,
+            v_mps: v,
+        };
+        let applied = plant.step(*pose, cmd, opts.drive.dt_secs, vehicle);
+        steps.push(record(*pose, *t, applied.phi_rad, applied.v_mps, &st));
+        *pose = applied.pose;
         *t += opts.drive.dt_secs;
     }
+    let still = Command {
+        phi_rad: phi_cmd,
+        v_mps: 0.0,
+    };
+    rest(
+        vehicle,
+        gear,
+        pose,
+        t,
+        &mut steps,
+        still,
+        false,
+        opts.drive.dt_secs,
+        plant,
+    );
     let st = ctrl.steer(*pose, end, gear)?;
     steps.push(record(*pose, *t, 0.0, 0.0, &st));
-    Ok(stopped(gear, steps, *pose, end, tol, max_dev))
+    let seen = plant.measure(*pose).pose;
+    Ok(stopped(gear, steps, *pose, seen, end, tol, max_dev))
 }
 
-/// A gear run stopped at `pose`: how far from its end `end` and whether within `tol`.
+/// A gear run stopped at the true pose `pose`, measured at `seen`: how far from its end
+/// `end`, and whether within `tol` as the car measures it.
 fn stopped(
     gear: Gear,
     steps: Vec<StepRecord>,
     pose: Pose,
+    seen: Pose,
     end: Pose,
     tol: Tolerance,
     max_dev: f64,
@@ -351,7 +393,10 @@ fn stopped(
     SegmentRun {
         gear,
         steps,
-        reached: tol.contains(d, h),
+        reached: tol.contains(
+            (end.position() - seen.position()).length(),
+            heading_error(seen.theta, end.theta),
+        ),
         final_distance_m: d,
         final_heading_error_rad: h,
         max_deviation_m: max_dev,
@@ -362,8 +407,55 @@ fn stopped(
 /// Arc length before a segment's end from which crossing its end line ends the segment.
 const END_ZONE_M: f64 = 1.0;
 
+/// Steps at standstill a stop or a steering change may take: 20 s.
+const MAX_REST_STEPS_S: f64 = 20.0;
+/// How close the measured wheel angle must come to a stop's angle before driving on, rad.
+const STEER_AT_REST_TOL_RAD: f64 = 0.01;
+
+/// Commands `cmd` (speed zero) until the car stands still and, with `turn`, its measured
+/// wheel angle is within [`STEER_AT_REST_TOL_RAD`] of the command's (within the lock);
+/// each step is recorded. Nothing is recorded for a car already there (the ideal car,
+/// which stops at once, always is when only stopping).
 #[allow(clippy::too_many_arguments)]
-fn feed_forward_segment(
+fn rest(
+    vehicle: &Vehicle,
+    gear: Gear,
+    pose: &mut Pose,
+    t: &mut f64,
+    steps: &mut Vec<StepRecord>,
+    cmd: Command,
+    turn: bool,
+    dt: f64,
+    plant: &mut dyn Plant,
+) {
+    let max = (MAX_REST_STEPS_S / dt).ceil() as usize;
+    let target = cmd.phi_rad.clamp(-vehicle.phi_max_rad, vehicle.phi_max_rad);
+    for _ in 0..max {
+        let turning = turn && (plant.measure(*pose).phi_rad - target).abs() > STEER_AT_REST_TOL_RAD;
+        if plant.at_rest() && !turning {
+            return;
+        }
+        let a = plant.step(*pose, cmd, dt, vehicle);
+        steps.push(StepRecord {
+            t: *t,
+            pose: *pose,
+            phi_rad: a.phi_rad,
+            v_mps: a.v_mps,
+            gear,
+            d_e_m: 0.0,
+            u1_rad: 0.0,
+            u2_rad: 0.0,
+            theta_e_rad: 0.0,
+        });
+        *pose = a.pose;
+        *t += dt;
+    }
+}
+
+/// One gear run by a steering law of [`steering_law`], with the speed profile and the
+/// steering stops of [`SpeedProfile`] (both empty for an ideal actuator).
+#[allow(clippy::too_many_arguments)]
+fn follow_segment(
     ctrl: &mut TwoStageController,
     vehicle: &Vehicle,
     pose: &mut Pose,
@@ -372,72 +464,133 @@ fn feed_forward_segment(
     tol: Tolerance,
     cruise: f64,
     opts: &TrackOptions,
-    faults: &mut dyn Plant,
+    plant: &mut dyn Plant,
 ) -> Result<SegmentRun, ControllerError> {
     let len = seg.length_m();
     let end = seg.end().unwrap_or(*pose);
     let gear = seg.gear;
+    let act = opts.actuator;
+    let dt = opts.drive.dt_secs;
     let look = opts.look_ahead_m.min(len.max(0.5));
     let reference_at = |s: f64| -> Pose { seg.pose_along(s).unwrap_or(end) };
+    let profile = SpeedProfile::new(seg, vehicle, cruise, &act);
+    let mut next_stop = 0usize;
     let mut j = 0usize;
     let mut steps = Vec::new();
     let mut max_dev: f64 = 0.0;
+    let mut phi_cmd = 0.0;
     let max_steps = opts
         .drive
         .max_steps
-        .max(((len / (cruise * 0.1 * opts.drive.dt_secs)) as usize).saturating_mul(2));
+        .max(((len / (cruise * 0.1 * dt)) as usize).saturating_mul(2));
     for _ in 0..max_steps {
-        let seen = faults.measure(*pose);
+        if cut(opts, *t) {
+            break;
+        }
+        let m = plant.measure(*pose);
+        let seen = m.pose;
         let (s_car, _) = seg.project(seen.position(), &mut j, 80);
         max_dev = max_dev.max(seg.distance_to(pose.position()));
         let along = gear.sign() * seen.to_local(&end).x; // < 0 before the end line
-        let remaining = (-along).max(0.0);
-        let v_mag = opts.drive.speed_at(cruise, remaining);
-        let ds = v_mag * opts.drive.dt_secs;
+                                                         // How far the car rolls on after a stop command (a first-order speed lag: v tau).
+        let coast = m.v_mps.abs() * act.speed_lag_s;
+        let stop = profile.stops.get(next_stop).copied();
+        if let Some(st) = stop {
+            if st.s - s_car <= coast + 0.5 * m.v_mps.abs() * dt {
+                next_stop += 1;
+                let hold = Command {
+                    phi_rad: phi_cmd,
+                    v_mps: 0.0,
+                };
+                rest(vehicle, gear, pose, t, &mut steps, hold, false, dt, plant);
+                let turn = Command {
+                    phi_rad: st.phi_rad,
+                    v_mps: 0.0,
+                };
+                rest(vehicle, gear, pose, t, &mut steps, turn, true, dt, plant);
+                phi_cmd = st.phi_rad;
+                continue;
+            }
+        }
+        let to_stop = stop.map_or(f64::INFINITY, |st| st.s - s_car);
+        let remaining = (-along).max(0.0).min(to_stop);
+        let v_mag = opts
+            .drive
+            .speed_at(cruise, remaining)
+            .min(braking_speed(&act, remaining - coast).max(opts.drive.min_speed_fraction * cruise))
+            .min(profile.v_at(s_car + coast, cruise));
+        let ds = v_mag * dt;
         // The end line decides only near the end of the segment: a run that turns by
         // more than half a circle (hybrid A* and Reeds-Shepp runs can) starts beyond its
         // own end line, and was cut before its first step (found on a TPCAP variant).
         let near_end = s_car >= len - END_ZONE_M.max(2.0 * look);
-        if near_end && along + 0.5 * ds >= 0.0 {
+        if near_end && along + coast + 0.5 * ds >= 0.0 {
             break;
         }
         let p_ref = reference_at(s_car);
         let g = reference_at(s_car + look);
         let goal = Pose::new(g.x, g.y, p_ref.theta);
-        let actual = ctrl.steer(seen, goal, gear)?;
-        let ideal = ctrl.steer(p_ref, goal, gear)?;
+        let fuzzy_car = ctrl.steer(seen, goal, gear)?;
+        let fuzzy_ref = if opts.law == SteeringLaw::FuzzyFf {
+            Some(ctrl.steer(p_ref, goal, gear)?)
+        } else {
+            None
+        };
         // Feed-forward: the curvature that turns the car by the reference's heading change
         // over this step's rear-axle travel (v cos(phi) dt in Eq. 1), so that a change of
         // curvature inside the step (arcs flip from full lock to full lock) is averaged
-        // rather than applied a step late.
+        // rather than applied a step late; read ahead by the steering's delay, and not
+        // past the next steering stop.
+        let s_pre = (s_car + v_mag * act.steer_delay_s)
+            .min(to_stop + s_car - 1e-6)
+            .max(s_car);
+        let pre = reference_at(s_pre);
         let mut phi_ff = 0.0f64;
+        let mut kappa_m = 0.0;
         for _ in 0..2 {
-            let ds = (v_mag * phi_ff.cos() * opts.drive.dt_secs).max(1e-6);
-            let ahead = reference_at(s_car + ds);
-            let k_eff = wrap_pi(ahead.theta - p_ref.theta) / (gear.sign() * ds);
-            phi_ff = vehicle.steer_for_curvature(k_eff);
+            let ds = (v_mag * phi_ff.cos() * dt).max(1e-6);
+            let ahead = reference_at(s_pre + ds);
+            kappa_m = wrap_pi(ahead.theta - pre.theta) / ds;
+            phi_ff = vehicle.steer_for_curvature(kappa_m / gear.sign());
         }
-        let phi = faults.actuate(
-            phi_ff + actual.phi_rad - ideal.phi_rad,
-            opts.drive.dt_secs,
-            vehicle.phi_max_rad,
-        );
-        let v = gear.sign() * v_mag;
+        let input = LawInput {
+            seen,
+            gear,
+            speed_mps: v_mag,
+            seg,
+            s_car,
+            p_ref,
+            goal,
+            kappa_m,
+            phi_ff,
+            fuzzy_car: &fuzzy_car,
+            fuzzy_ref: fuzzy_ref.as_ref(),
+        };
+        phi_cmd = steering_law::steer(opts.law, vehicle, &input);
+        let cmd = Command {
+            phi_rad: phi_cmd,
+            v_mps: gear.sign() * v_mag,
+        };
+        let applied = plant.step(*pose, cmd, dt, vehicle);
         steps.push(StepRecord {
             t: *t,
             pose: *pose,
-            phi_rad: phi,
-            v_mps: v,
+            phi_rad: applied.phi_rad,
+            v_mps: applied.v_mps,
             gear,
-            d_e_m: actual.inputs.d_e,
-            u1_rad: actual.inputs.u1,
-            u2_rad: actual.inputs.u2,
-            theta_e_rad: actual.theta_e_rad,
+            d_e_m: fuzzy_car.inputs.d_e,
+            u1_rad: fuzzy_car.inputs.u1,
+            u2_rad: fuzzy_car.inputs.u2,
+            theta_e_rad: fuzzy_car.theta_e_rad,
         });
-        let next = vehicle.step_exact(*pose, v, phi, opts.drive.dt_secs);
-        *pose = Pose::new(next.x, next.y, wrap_pi(next.theta));
-        *t += opts.drive.dt_secs;
+        *pose = applied.pose;
+        *t += dt;
     }
+    let hold = Command {
+        phi_rad: phi_cmd,
+        v_mps: 0.0,
+    };
+    rest(vehicle, gear, pose, t, &mut steps, hold, false, dt, plant);
     steps.push(StepRecord {
         t: *t,
         pose: *pose,
@@ -449,12 +602,14 @@ fn feed_forward_segment(
         u2_rad: 0.0,
         theta_e_rad: 0.0,
     });
-    Ok(stopped(gear, steps, *pose, end, tol, max_dev))
+    let seen = plant.measure(*pose).pose;
+    Ok(stopped(gear, steps, *pose, seen, end, tol, max_dev))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::control::Ideal;
     use crate::model::path::{Gear, Segment};
 
     /// A run that turns by more than half a circle starts beyond its own end line; it
@@ -479,7 +634,7 @@ mod tests {
                 start,
                 &path,
                 &TrackOptions::feed_forward(),
-                &mut Ideal,
+                &mut Ideal::default(),
             )
             .unwrap();
             let driven: f64 = run

@@ -22,6 +22,10 @@ pub struct BatchRow {
     pub length_m: f64,
     /// Steps in contact.
     pub collisions: usize,
+    /// Safety-guard stops.
+    pub guard_stops: usize,
+    /// Steps whose motion touched.
+    pub touching_motions: usize,
     /// Final distance from the goal, m (NaN when the run never finished a drive).
     pub final_error_m: f64,
     /// Final heading error, degrees.
@@ -42,6 +46,8 @@ impl BatchRow {
             gear_changes: r.gear_changes,
             length_m: r.length_m,
             collisions: r.collisions,
+            guard_stops: r.guard_stops,
+            touching_motions: r.touching_motions,
             final_error_m: r.final_error_m,
             final_error_deg: r.final_error_deg,
             plan_ms: r.plans.iter().fold(0.0, |a, p| a + p.plan_ms),

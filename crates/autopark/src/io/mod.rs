@@ -1,6 +1,7 @@
 //! File formats as text: the domain parses strings and readers and never opens a file.
 
 pub mod batch_row;
+pub mod plant_table;
 pub mod run_record;
 pub mod scenario_toml;
 pub mod tpcap_csv;

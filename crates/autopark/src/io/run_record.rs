@@ -171,6 +171,11 @@ pub struct RunRecord {
     pub length_m: f64,
     /// Steps whose footprint touched an obstacle.
     pub collisions: usize,
+    /// Times the safety guard stopped the car because its motion ahead would touch: each
+    /// is an incident the planner and controller did not avoid on their own.
+    pub guard_stops: usize,
+    /// Steps whose motion to the next step touched an obstacle (swept, not only sampled).
+    pub touching_motions: usize,
     /// Final distance from the goal, m.
     pub final_error_m: f64,
     /// Final heading error, degrees.

@@ -167,6 +167,9 @@ pub struct ScenarioFile {
     /// Controller settings.
     #[serde(default)]
     pub controller: ControllerSettings,
+    /// The car driven (default: the realistic preset).
+    #[serde(default)]
+    pub plant: crate::io::plant_table::PlantFile,
     /// Static obstacles.
     #[serde(default)]
     pub obstacles: Vec<ObstacleFile>,
@@ -201,6 +204,10 @@ pub fn check(raw: ScenarioFile, file: &str) -> Result<Scenario, ScenarioError> {
     }
     let ids: BTreeSet<String> = spaces.iter().map(|s| s.id.clone()).collect();
     let events = c.events(&raw.events, &ids)?;
+    let plant = raw
+        .plant
+        .resolve()
+        .map_err(|(field, value, rule)| c.bad(format!("plant.{field}"), value, &rule))?;
     let scenario = Scenario {
         name: raw.name,
         description: raw.description,
@@ -213,6 +220,7 @@ pub fn check(raw: ScenarioFile, file: &str) -> Result<Scenario, ScenarioError> {
         margins: raw.margins,
         planner: raw.planner,
         controller: raw.controller,
+        plant,
         events,
     };
     let slack = scenario

@@ -4,6 +4,7 @@
 pub mod angle;
 pub mod lot_state;
 pub mod path;
+pub mod plant;
 pub mod scenario;
 pub mod settings;
 pub mod space;

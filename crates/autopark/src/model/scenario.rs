@@ -80,6 +80,9 @@ pub struct Scenario {
     pub planner: PlannerSettings,
     /// Controller settings.
     pub controller: ControllerSettings,
+    /// The car driven in simulation (the `[plant]` table; realistic by default).
+    #[serde(default)]
+    pub plant: crate::model::plant::PlantParams,
     /// Events sorted by time.
     pub events: Vec<Event>,
 }

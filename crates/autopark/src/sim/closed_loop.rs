@@ -2,7 +2,8 @@
 //! against the events, and plan again where an event or the safety stop cuts it.
 
 use crate::collision::{Margins, ValidityChecker};
-use crate::control::{track_path, TrackOptions, TrackRun, TwoStageController};
+use crate::control::ActuatorModel;
+use crate::control::{track_path, StepRecord, TrackOptions, TrackRun, TwoStageController};
 use crate::io::run_record::{
     EventRecord, MarkingRecord, Outcome, PlanRecord, RunRecord, SimStep, SpaceRecord,
     VehicleRecord, WorldRecord,
@@ -10,11 +11,13 @@ use crate::io::run_record::{
 use crate::manoeuvre::cache::{space_caches, SpaceCache};
 use crate::model::lot_state::LotState;
 use crate::model::path::Segment;
+use crate::model::plant::PlantParams;
 use crate::model::scenario::{Event, Scenario};
 use crate::model::vehicle::Pose;
+use crate::model::world::World;
 use crate::planning::optimiser::{OptimiserConfig, Plan};
 use crate::planning::route::RouteSource;
-use crate::sim::faults::{Faults, Noise};
+use crate::sim::car::SimulatedCar;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -27,10 +30,13 @@ pub struct SimOptions {
     pub max_time_s: f64,
     /// Most re-plans before giving up.
     pub max_replans: usize,
-    /// Sensor and actuator faults while driving (none by default).
-    pub noise: Noise,
-    /// Seed of the faults' generator.
-    pub noise_seed: u64,
+    /// The car driven: actuator dynamics, model mismatch, sensor errors.
+    pub plant: PlantParams,
+    /// Seed of the plant's noise.
+    pub plant_seed: u64,
+    /// Stop the car before a motion that would touch (counted as a guard stop); off, the
+    /// run shows what planning and control do alone.
+    pub guard: bool,
 }
 
 impl SimOptions {
@@ -38,15 +44,37 @@ impl SimOptions {
     pub fn from_scenario(sc: &Scenario) -> Self {
         // Feed-forward and no end corrections: a drive that ends outside tolerance plans
         // again from where it stopped.
-        let mut track = TrackOptions::feed_forward();
-        track.drive.dt_secs = sc.controller.dt_s;
-        SimOptions {
-            track,
+        let mut opts = SimOptions {
+            track: TrackOptions::feed_forward(),
             max_time_s: sc.controller.max_time_s,
             max_replans: 5,
-            noise: Noise::default(),
-            noise_seed: sc.seed,
-        }
+            plant: sc.plant,
+            plant_seed: sc.seed,
+            guard: true,
+        };
+        opts.track.drive.dt_secs = sc.controller.dt_s;
+        opts.set_plant(sc.plant);
+        opts
+    }
+
+    /// Drives `plant`, and tells the tracker its actuators' nominal response (the data
+    /// sheet's rate limit, delays and acceleration; not the mismatch or the sensor errors).
+    pub fn set_plant(&mut self, plant: PlantParams) {
+        self.plant = plant;
+        self.track.actuator = ActuatorModel {
+            steer_rate_rad_s: plant.steer_rate_rad_s,
+            steer_delay_s: plant.steer_dead_time_s + plant.steer_lag_s,
+            speed_lag_s: plant.speed_lag_s,
+            accel_mps2: plant.accel_mps2,
+        };
+    }
+
+    /// Steps of motion ahead the guard checks: as many as the car needs to stop from
+    /// cruise (one on the ideal car, which stops at once).
+    fn guard_horizon(&self, cruise_mps: f64) -> usize {
+        let a = &self.track.actuator;
+        let brake_s = a.accel_mps2.map_or(0.0, |acc| cruise_mps / acc) + a.speed_lag_s;
+        1 + (brake_s / self.track.drive.dt_secs.max(1e-3)).ceil() as usize
     }
 }
 
@@ -76,6 +104,31 @@ pub fn simulate_with_caches(
     run.record(wall.elapsed().as_secs_f64() * 1e3)
 }
 
+/// What the car's motion from step `a` to step `b` touches (swept), if anything.
+fn touch_between(
+    vehicle: &crate::model::vehicle::Vehicle,
+    w: &World,
+    a: &StepRecord,
+    b: &StepRecord,
+) -> Option<String> {
+    let piece = Segment::from_samples(a.gear, [(a.pose, 0.0), (b.pose, 0.0)]);
+    let guard = ValidityChecker::new(vehicle, w, Margins::uniform(1e-3));
+    guard
+        .check_segment(&piece, 0)
+        .err()
+        .map(|c| guard.what(c.obstacle))
+}
+
+/// Every step of a drive with the index of its segment, in time order.
+fn tag(track: &TrackRun) -> Vec<(usize, &StepRecord)> {
+    track
+        .segments
+        .iter()
+        .enumerate()
+        .flat_map(|(k, seg)| seg.steps.iter().map(move |st| (k, st)))
+        .collect()
+}
+
 /// How replaying a drive against the events ended.
 enum Replay {
     /// An event or the safety stop cut the drive: plan again from where the car stands.
@@ -100,11 +153,13 @@ pub(super) struct ClosedLoop<'a> {
     pose: Pose,
     t: f64,
     collisions: usize,
+    guard_stops: usize,
+    touching_motions: usize,
     outcome: Outcome,
     reason: String,
     pub(super) target: Option<String>,
     final_err: (f64, f64),
-    faults: Faults,
+    car: SimulatedCar,
 }
 
 impl<'a> ClosedLoop<'a> {
@@ -127,11 +182,13 @@ impl<'a> ClosedLoop<'a> {
             pose: scenario.start,
             t: 0.0,
             collisions: 0,
+            guard_stops: 0,
+            touching_motions: 0,
             outcome: Outcome::Failed,
             reason: String::new(),
             target: None,
             final_err: (f64::NAN, f64::NAN),
-            faults: Faults::new(opts.noise, opts.noise_seed),
+            car: SimulatedCar::new(opts.plant, opts.plant_seed),
         }
     }
 
@@ -154,21 +211,15 @@ impl<'a> ClosedLoop<'a> {
             let Some((plan, index)) = self.plan_next(caches) else {
                 return;
             };
-            let track = match track_path(
-                controller,
-                &self.scenario.vehicle,
-                self.pose,
-                &plan.path,
-                &self.opts.track,
-                &mut self.faults,
-            ) {
+            let before = self.car.snapshot();
+            let track = match self.drive(controller, &plan, None) {
                 Ok(r) => r,
                 Err(e) => {
                     self.reason = format!("controller: {e}");
                     return;
                 }
             };
-            match self.replay(&plan, index, &track) {
+            match self.replay(controller, &plan, index, &track, before) {
                 Replay::Cut => continue,
                 Replay::TimedOut => return,
                 Replay::Completed(last_t) => {
@@ -178,6 +229,25 @@ impl<'a> ClosedLoop<'a> {
                 }
             }
         }
+    }
+
+    /// Drives `plan` from where the car stands, told to stop at `cut_at_s` if set.
+    fn drive(
+        &mut self,
+        controller: &mut TwoStageController,
+        plan: &Plan,
+        cut_at_s: Option<f64>,
+    ) -> Result<TrackRun, crate::control::ControllerError> {
+        let mut opts = self.opts.track;
+        opts.cut_at_s = cut_at_s;
+        track_path(
+            controller,
+            &self.scenario.vehicle,
+            self.pose,
+            &plan.path,
+            &opts,
+            &mut self.car,
+        )
     }
 
     /// The next plan from where the car stands, recorded; `None` (with the reason) when
@@ -228,19 +298,30 @@ impl<'a> ClosedLoop<'a> {
     }
 
     /// Reads the drive back step by step: events due by each step, the marking, the
-    /// safety stop, contact. Where an event or the stop cuts the drive, the car stops at
-    /// that step.
-    fn replay(&mut self, plan: &Plan, index: usize, track: &TrackRun) -> Replay {
-        let vehicle = self.scenario.vehicle;
+    /// safety guard, contact. Where an event or the guard cuts the drive, the car is told
+    /// to stop at that step: the drive is driven again from `before` (the car as it was
+    /// when the drive began) with that stop, so a car that rolls on is seen rolling on.
+    fn replay(
+        &mut self,
+        controller: &mut TwoStageController,
+        plan: &Plan,
+        index: usize,
+        track: &TrackRun,
+        before: SimulatedCar,
+    ) -> Replay {
+        let tagged = tag(track);
+        let cruise = self
+            .opts
+            .track
+            .drive
+            .speed_mps
+            .unwrap_or(self.scenario.vehicle.speed_mps);
+        let horizon = self.opts.guard_horizon(cruise);
         let mut last_t = 0.0;
-        let tagged = track
-            .segments
-            .iter()
-            .enumerate()
-            .flat_map(|(k, seg)| seg.steps.iter().map(move |st| (k, st)))
-            .collect::<Vec<_>>();
-        // The world changes only when an event applies: built once, rebuilt after events.
+        // The world changes only when an event applies: built once, rebuilt after events;
+        // which motions touch it is worked out once per world.
         let mut w = self.lot.world(self.scenario);
+        let mut touches: Vec<Option<Option<String>>> = vec![None; tagged.len()];
         for (i, &(segment, st)) in tagged.iter().enumerate() {
             let abs_t = self.t + st.t;
             last_t = st.t;
@@ -248,45 +329,53 @@ impl<'a> ClosedLoop<'a> {
             let mut interrupt = self.apply_due_events(abs_t, st.pose, plan);
             if self.events.len() != applied {
                 w = self.lot.world(self.scenario);
+                touches.iter_mut().for_each(|t| *t = None);
             }
-            if let Some(last) = self.markings.last() {
-                let now = self.marking_at(st.pose);
-                if now != last.tokens {
-                    self.markings.push(MarkingRecord {
-                        t: abs_t,
-                        tokens: now,
-                    });
+            self.note_marking(abs_t, st.pose);
+            let vehicle = self.scenario.vehicle;
+            let mut touch = |k: usize, w: &World| -> Option<String> {
+                touches[k]
+                    .get_or_insert_with(|| match (tagged.get(k), tagged.get(k + 1)) {
+                        (Some(&(_, a)), Some(&(_, b))) => touch_between(&vehicle, w, a, b),
+                        _ => None,
+                    })
+                    .clone()
+            };
+            // Safety guard: if the motion over the next `horizon` steps (what the car
+            // needs to stop) would touch anything (a car parked since the plan was made,
+            // or the car off its path), the car is told to stop here and plans again.
+            let mut guarded = false;
+            if interrupt.is_none() && self.opts.guard {
+                let last = (i + horizon).min(tagged.len().saturating_sub(1));
+                if let Some(what) = (i..last).find_map(|k| touch(k, &w)) {
+                    interrupt = Some(format!("safety stop: the motion ahead would touch {what}"));
+                    guarded = true;
                 }
             }
-            // Safety stop: if the motion to the next step would touch anything (a car
-            // parked since the plan was made, or the car off its path under faults), the
-            // car stops here, before the contact, and plans again.
-            if interrupt.is_none() {
-                if let Some(&(_, next)) = tagged.get(i + 1) {
-                    let piece = Segment::from_samples(st.gear, [(st.pose, 0.0), (next.pose, 0.0)]);
-                    let guard = ValidityChecker::new(&vehicle, &w, Margins::uniform(1e-3));
-                    if let Err(c) = guard.check_segment(&piece, 0) {
-                        let what = guard.what(c.obstacle);
-                        interrupt = Some(format!("safety stop: the next step would touch {what}"));
+            if interrupt.is_none() && i + 1 < tagged.len() && touch(i, &w).is_some() {
+                self.touching_motions += 1;
+            }
+            self.count_contact(&w, st.pose);
+            if let Some(why) = interrupt {
+                self.guard_stops += usize::from(guarded);
+                let start_t = self.t;
+                self.car = before;
+                // Driven again from the drive's start (self.pose is still there).
+                let again = self.drive(controller, plan, Some(st.t));
+                self.t = abs_t;
+                self.pose = st.pose;
+                let rolled = match again {
+                    Ok(again) => self.roll_out(&w, &again, i, start_t, index),
+                    Err(_) => false,
+                };
+                if !rolled {
+                    self.steps
+                        .push(SimStep::from_step(st, abs_t, index, segment));
+                    if let Some(last) = self.steps.last_mut() {
+                        last.v = 0.0;
                     }
                 }
-            }
-            if ValidityChecker::contact(&vehicle, &w)
-                .slack(st.pose)
-                .distance_m
-                <= 0.0
-            {
-                self.collisions += 1;
-            }
-            self.steps
-                .push(SimStep::from_step(st, abs_t, index, segment));
-            if let Some(why) = interrupt {
-                self.pose = st.pose;
-                self.t = abs_t;
                 self.event(self.t, "stop", format!("car stops: {why}"));
-                if let Some(last) = self.steps.last_mut() {
-                    last.v = 0.0;
-                }
                 if self.t > self.opts.max_time_s {
                     self.outcome = Outcome::Timeout;
                     self.reason = format!("simulated time exceeded {} s", self.opts.max_time_s);
@@ -294,8 +383,64 @@ impl<'a> ClosedLoop<'a> {
                 }
                 return Replay::Cut;
             }
+            self.steps
+                .push(SimStep::from_step(st, abs_t, index, segment));
         }
         Replay::Completed(last_t)
+    }
+
+    /// The steps of a drive told to stop at step `from`, from that step on, when the car
+    /// rolled on after the stop command (nothing is recorded and `false` returned when it
+    /// stood still at once, as the ideal car does). Contact is counted on them.
+    fn roll_out(
+        &mut self,
+        w: &World,
+        again: &TrackRun,
+        from: usize,
+        start_t: f64,
+        index: usize,
+    ) -> bool {
+        let tail = tag(again).into_iter().skip(from).collect::<Vec<_>>();
+        if tail.len() <= 1 {
+            return false;
+        }
+        for (k, &(segment, st)) in tail.iter().enumerate() {
+            self.count_contact(w, st.pose);
+            if let Some(&(_, next)) = tail.get(k + 1) {
+                if touch_between(&self.scenario.vehicle, w, st, next).is_some() {
+                    self.touching_motions += 1;
+                }
+            }
+            self.steps
+                .push(SimStep::from_step(st, start_t + st.t, index, segment));
+        }
+        if let Some(&(_, last)) = tail.last() {
+            self.t = start_t + last.t;
+        }
+        self.pose = again.final_pose;
+        true
+    }
+
+    fn note_marking(&mut self, abs_t: f64, pose: Pose) {
+        if let Some(last) = self.markings.last() {
+            let now = self.marking_at(pose);
+            if now != last.tokens {
+                self.markings.push(MarkingRecord {
+                    t: abs_t,
+                    tokens: now,
+                });
+            }
+        }
+    }
+
+    fn count_contact(&mut self, w: &World, pose: Pose) {
+        if ValidityChecker::contact(&self.scenario.vehicle, w)
+            .slack(pose)
+            .distance_m
+            <= 0.0
+        {
+            self.collisions += 1;
+        }
     }
 
     /// After a drive to its end: parked, timed out, or (outside the tolerance) planning
@@ -310,6 +455,13 @@ impl<'a> ClosedLoop<'a> {
         if self.t > self.opts.max_time_s {
             self.outcome = Outcome::Timeout;
             self.reason = format!("simulated time exceeded {} s", self.opts.max_time_s);
+        } else if track.reached && !track.reached_true {
+            self.reason = format!(
+                "the car measured itself parked, but it stands {:.3} m and {:.2} deg from the goal",
+                track.final_distance_m,
+                track.final_heading_error_rad.to_degrees()
+            );
+            self.event(self.t, "failed", self.reason.clone());
         } else if track.reached {
             self.outcome = Outcome::Parked;
             self.reason.clear();
@@ -382,6 +534,8 @@ impl<'a> ClosedLoop<'a> {
             gear_changes: runs,
             length_m,
             collisions: self.collisions,
+            guard_stops: self.guard_stops,
+            touching_motions: self.touching_motions,
             final_error_m: self.final_err.0,
             final_error_deg: self.final_err.1,
             events: self.events,

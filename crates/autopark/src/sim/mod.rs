@@ -9,13 +9,13 @@
 //! true footprint. Occupancy is held once, in the run's
 //! [`LotState`](crate::model::lot_state::LotState).
 //!
-//! Also here: sensor and actuator [`faults`], seeded [`batch`] runs, and the [`tpcap`]
-//! closed loop.
+//! Also here: the simulated [`car`] (actuator dynamics, model mismatch, sensor errors),
+//! seeded [`batch`] runs, and the [`tpcap`] closed loop.
 
 pub mod batch;
+pub mod car;
 mod closed_loop;
 mod events;
-pub mod faults;
 pub mod tpcap;
 
 pub use closed_loop::{simulate, simulate_with_caches, SimOptions};

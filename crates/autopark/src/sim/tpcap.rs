@@ -195,6 +195,11 @@ pub struct SolveOptions {
     /// Expansion budget of every search but the last, so that a margin that is too
     /// large fails quickly; the last search has `search.max_expansions`.
     pub fallback_after_expansions: usize,
+    /// The car that drives the plan (default: the ideal car, so that the library's
+    /// planner checks measure the plan; `autopark tpcap` drives the realistic one).
+    pub plant: crate::model::plant::PlantParams,
+    /// Seed of the plant's noise.
+    pub plant_seed: u64,
 }
 
 impl Default for SolveOptions {
@@ -208,6 +213,8 @@ impl Default for SolveOptions {
             dt_s: 0.05,
             fallback_margins_m: vec![0.05, 0.02],
             fallback_after_expansions: 30_000,
+            plant: crate::model::plant::PlantParams::ideal(),
+            plant_seed: 0,
         }
     }
 }
@@ -332,16 +339,19 @@ pub fn solve(
     let t0 = std::time::Instant::now();
     let local = case.local(vehicle, opts.boundary_margin_m)?;
     let (plan, margins, failed_attempts) = plan_with_fallbacks(&local, vehicle, opts)?;
-    let mut track_opts = TrackOptions::feed_forward();
-    track_opts.drive.dt_secs = opts.dt_s;
-    let track = crate::control::track_path(
-        ctrl,
-        vehicle,
-        local.start,
-        &plan.path,
-        &track_opts,
-        &mut crate::control::Ideal,
-    )?;
+    let mut sim = crate::sim::SimOptions {
+        track: TrackOptions::feed_forward(),
+        max_time_s: f64::INFINITY,
+        max_replans: 0,
+        plant: opts.plant,
+        plant_seed: opts.plant_seed,
+        guard: false,
+    };
+    sim.track.drive.dt_secs = opts.dt_s;
+    sim.set_plant(opts.plant);
+    let mut car = crate::sim::car::SimulatedCar::new(opts.plant, opts.plant_seed);
+    let track =
+        crate::control::track_path(ctrl, vehicle, local.start, &plan.path, &sim.track, &mut car)?;
     let mut contacts = 0;
     let mut steps = Vec::new();
     let mut driven = 0.0;
@@ -389,6 +399,8 @@ pub fn solve(
         gear_changes: plan.path.gear_runs(),
         length_m: driven,
         collisions: contacts,
+        guard_stops: 0,
+        touching_motions: 0,
         final_error_m: err_m,
         final_error_deg: err_deg,
         events: vec![EventRecord {

@@ -1,6 +1,6 @@
 //! What a batch varies and how many runs, checked before the first run.
 
-use crate::sim::faults::Noise;
+use crate::model::plant::{Noise, PlantParams};
 use serde::{Deserialize, Serialize};
 
 /// Most runs a batch takes: at about 37 runs a second on two cores, 10^7 runs take three
@@ -61,8 +61,15 @@ pub struct BatchConfig {
     pub runs: usize,
     /// Batch seed; run `i` draws from `(seed, i)`.
     pub seed: u64,
-    /// Faults while driving, the same settings for every run (each run its own draws).
+    /// Faults laid over the plant, the same settings for every run (each run its own
+    /// draws).
     pub noise: Noise,
+    /// The car driven (`None`: the scenario's `[plant]`).
+    #[serde(default)]
+    pub plant: Option<PlantParams>,
+    /// The safety guard on (see [`crate::sim::SimOptions::guard`]).
+    #[serde(default = "guard_on")]
+    pub guard: bool,
     /// Draw the start pose in the aisle (else the scenario's start).
     pub random_start: bool,
     /// Probability that each space is occupied at the start (`None`: the scenario's).
@@ -78,6 +85,10 @@ pub struct BatchConfig {
     pub time_limit_s: Option<f64>,
 }
 
+fn guard_on() -> bool {
+    true
+}
+
 impl Default for BatchConfig {
     /// One run of the scenario as it is: its start and occupancy, no events, no faults.
     fn default() -> Self {
@@ -85,6 +96,8 @@ impl Default for BatchConfig {
             runs: 1,
             seed: 0,
             noise: Noise::default(),
+            plant: None,
+            guard: true,
             random_start: false,
             random_occupancy: None,
             events_rate: 0.0,
@@ -132,6 +145,10 @@ impl BatchConfig {
             if !(radius_m.is_finite() && radius_m >= 0.0) {
                 return Err(bad("cache.radius_m", radius_m, "must be finite and >= 0"));
             }
+        }
+        if let Some(p) = &self.plant {
+            p.check()
+                .map_err(|(field, v, rule)| bad(&format!("plant.{field}"), v, rule))?;
         }
         let n = &self.noise;
         for (name, v) in [

@@ -73,8 +73,9 @@ fn simulate_variation(
     store: &CacheStore,
 ) -> Result<RunRecord, Box<BatchRow>> {
     let mut opts = SimOptions::from_scenario(sc);
-    opts.noise = cfg.noise;
-    opts.noise_seed = v.seed;
+    opts.set_plant(cfg.plant.unwrap_or(sc.plant).with_noise(&cfg.noise));
+    opts.plant_seed = v.seed;
+    opts.guard = cfg.guard;
     let mut ctrl = controller.clone();
     match KernelRoutes::new(sc) {
         Ok(mut source) => Ok(simulate_with_caches(
@@ -93,6 +94,8 @@ fn simulate_variation(
             gear_changes: 0,
             length_m: 0.0,
             collisions: 0,
+            guard_stops: 0,
+            touching_motions: 0,
             final_error_m: f64::NAN,
             final_error_deg: f64::NAN,
             plan_ms: 0.0,
@@ -145,7 +148,7 @@ pub fn run_batch(
 mod tests {
     use super::*;
     use crate::collision::Margins;
-    use crate::sim::faults::Noise;
+    use crate::model::plant::Noise;
     use rand::rngs::ChaCha8Rng;
     use rand::SeedableRng;
 
@@ -168,6 +171,8 @@ mod tests {
             runs: 10,
             seed: 3,
             noise: Noise::default(),
+            plant: None,
+            guard: true,
             random_start: true,
             random_occupancy: Some(0.5),
             events_rate: 1.0,
@@ -235,6 +240,8 @@ mod tests {
             gear_changes: 3,
             length_m: len,
             collisions: coll,
+            guard_stops: 0,
+            touching_motions: 0,
             final_error_m: 0.01,
             final_error_deg: 0.1,
             plan_ms: 10.0,

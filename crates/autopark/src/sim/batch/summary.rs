@@ -93,6 +93,12 @@ pub struct BatchSummary {
     pub collisions: usize,
     /// Runs with at least one step in contact.
     pub runs_with_collisions: usize,
+    /// Safety-guard stops, summed over every run.
+    pub guard_stops: usize,
+    /// Runs with at least one guard stop.
+    pub runs_with_guard_stops: usize,
+    /// Steps whose motion touched, summed over every run.
+    pub touching_motions: usize,
     /// Outcomes that are not `parked`, by reason class ([`reason_class`]).
     pub failure_reasons: BTreeMap<String, usize>,
     /// Distance driven by the parked runs, m.
@@ -174,6 +180,9 @@ pub fn summarise(rows: &[BatchRow], wall_s: f64, cache_builds: usize) -> BatchSu
         success_rate_95: [lo, hi],
         collisions: rows.iter().map(|r| r.collisions).sum(),
         runs_with_collisions: rows.iter().filter(|r| r.collisions > 0).count(),
+        guard_stops: rows.iter().map(|r| r.guard_stops).sum(),
+        runs_with_guard_stops: rows.iter().filter(|r| r.guard_stops > 0).count(),
+        touching_motions: rows.iter().map(|r| r.touching_motions).sum(),
         failure_reasons,
         length_m: Percentiles::of(&f(&|r| r.length_m, true)),
         gear_changes: Percentiles::of(&f(&|r| r.gear_changes as f64, true)),
