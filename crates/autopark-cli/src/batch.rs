@@ -48,6 +48,10 @@ pub struct Args {
     controller: Option<PathBuf>,
     #[command(flatten)]
     plant: crate::common::PlantArgs,
+    /// Steering law: fuzzy-ff (the simulator's), fuzzy, ff, pure-pursuit, stanley,
+    /// rear-wheel.
+    #[arg(long, default_value = "fuzzy-ff")]
+    law: String,
     /// Output directory.
     #[arg(long, default_value = "out/batch")]
     out: PathBuf,
@@ -95,8 +99,9 @@ fn flag_error(e: BatchError) -> anyhow::Error {
 
 /// `autopark batch`.
 pub fn run(args: Args) -> Result<()> {
-    let sc = crate::files::scenario(&args.scenario)
+    let mut sc = crate::files::scenario(&args.scenario)
         .with_context(|| format!("loading {}", args.scenario.display()))?;
+    args.plant.apply(&mut sc)?;
     let cache = match args.cache.as_str() {
         "neighbours" => CacheStrategy::default(),
         "all-free" => CacheStrategy::AllFree,
@@ -108,6 +113,11 @@ pub fn run(args: Args) -> Result<()> {
         noise: parse_noise(&args.noise)?,
         plant: Some(args.plant.plant_or(sc.plant)?),
         guard: !args.plant.no_guard,
+        law: Some(
+            args.law
+                .parse()
+                .map_err(|e: String| anyhow::anyhow!("argument `--law`: {e}"))?,
+        ),
         random_start: args.random_start,
         random_occupancy: args.random_occupancy,
         events_rate: args.events_rate,
@@ -158,6 +168,8 @@ fn write_csv(path: &Path, rows: &[BatchRow]) -> Result<()> {
         "gear_changes",
         "length_m",
         "collisions",
+        "guard_stops",
+        "touching_motions",
         "final_error_m",
         "final_error_deg",
         "plan_ms",
@@ -176,6 +188,8 @@ fn write_csv(path: &Path, rows: &[BatchRow]) -> Result<()> {
             r.gear_changes.to_string(),
             format!("{:.3}", r.length_m),
             r.collisions.to_string(),
+            r.guard_stops.to_string(),
+            r.touching_motions.to_string(),
             format!("{:.4}", r.final_error_m),
             format!("{:.3}", r.final_error_deg),
             format!("{:.1}", r.plan_ms),
@@ -204,6 +218,10 @@ fn print_summary(s: &BatchSummary, requested: usize, out: &Path) {
     println!(
         "collisions   {} steps in {} runs",
         s.collisions, s.runs_with_collisions
+    );
+    println!(
+        "guard stops  {} in {} runs (motions that touched: {})",
+        s.guard_stops, s.runs_with_guard_stops, s.touching_motions
     );
     let p = |name: &str, q: &autopark::sim::batch::Percentiles, unit: &str| {
         println!(

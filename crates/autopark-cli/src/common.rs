@@ -186,9 +186,25 @@ pub struct PlantArgs {
     /// touch: what planning and control do alone.
     #[arg(long)]
     pub no_guard: bool,
+    /// Share of the largest curvature the planner leaves to the controller (the
+    /// scenario's `planner.curvature_reserve`, 0 unless set; 0.2 for the realistic car).
+    #[arg(long)]
+    pub curvature_reserve: Option<f64>,
 }
 
 impl PlantArgs {
+    /// Applies `--plant` and `--curvature-reserve` to the scenario.
+    pub fn apply(&self, sc: &mut Scenario) -> Result<()> {
+        sc.plant = self.plant_or(sc.plant)?;
+        if let Some(r) = self.curvature_reserve {
+            if !(r.is_finite() && (0.0..0.5).contains(&r)) {
+                bail!("argument `--curvature-reserve` = {r}: must lie in [0, 0.5)");
+            }
+            sc.set_curvature_reserve(r);
+        }
+        Ok(())
+    }
+
     /// The plant asked for, or `default` when none was.
     pub fn plant_or(
         &self,

@@ -129,7 +129,7 @@ pub fn run(args: RunArgs) -> Result<()> {
     if let Some(s) = args.seed {
         sc.seed = s;
     }
-    sc.plant = args.plant.plant_or(sc.plant)?;
+    args.plant.apply(&mut sc)?;
     let mut ctrl = crate::files::controller(args.controller.as_deref(), Some(&sc))?;
     let r = run_scenario(&sc, &mut ctrl, &args.out, !args.plant.no_guard)?;
     print_summary(&r, &args.out);
@@ -142,7 +142,7 @@ pub fn demo(args: DemoArgs) -> Result<()> {
         DEMO_SCENARIO,
         "scenarios/movie3-space-taken-while-driving.toml (built in)",
     )?;
-    sc.plant = args.plant.plant_or(sc.plant)?;
+    args.plant.apply(&mut sc)?;
     let mut ctrl = TwoStageController::paper_unoptimised();
     let r = run_scenario(&sc, &mut ctrl, &args.out, !args.plant.no_guard)?;
     print_summary(&r, &args.out);

@@ -46,6 +46,7 @@ pub fn run(a: Args) -> Result<()> {
     opts.plant = crate::common::PlantArgs {
         plant: Some(a.plant.clone()),
         no_guard: false,
+        curvature_reserve: None,
     }
     .plant_or(opts.plant)?;
     opts.plant_seed = a.seed;

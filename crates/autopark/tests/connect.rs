@@ -204,6 +204,7 @@ fn connections_end_only_at_entries_clear_in_the_world_as_it_stands() {
         seed: 0,
         noise: Default::default(),
         plant: Some(autopark::model::plant::PlantParams::ideal()),
+        law: None,
         guard: false,
         random_start: true,
         random_occupancy: Some(0.5),

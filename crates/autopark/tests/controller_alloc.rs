@@ -10,16 +10,28 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 struct Counting;
 static ALLOCS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    /// Set on the measuring thread only: the test harness's own threads allocate too
+    /// (4 allocations seen once under load), and they are not the controller.
+    static COUNTED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+fn count() {
+    if COUNTED.with(|c| c.get()) {
+        ALLOCS.fetch_add(1, Ordering::SeqCst);
+    }
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.alloc(l) }
     }
     unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
         unsafe { System.dealloc(p, l) }
     }
     unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.realloc(p, l, n) }
     }
 }
@@ -32,6 +44,7 @@ fn steering_allocates_nothing() {
     let mut c = TwoStageController::paper_unoptimised();
     let goal = Pose::new(0.0, 0.0, 0.0);
     let _ = c.steer(Pose::new(5.0, 1.0, 0.1), goal, Gear::Reverse);
+    COUNTED.with(|c| c.set(true));
     let before = ALLOCS.load(Ordering::SeqCst);
     let mut sum = 0.0;
     let mut steered = 0usize;
@@ -46,6 +59,7 @@ fn steering_allocates_nothing() {
         }
     }
     let after = ALLOCS.load(Ordering::SeqCst);
+    COUNTED.with(|c| c.set(false));
     // Every one of the 4000 evaluations steered: none took an early error path.
     assert_eq!(steered, 4000);
     assert!(sum.is_finite());

@@ -218,6 +218,7 @@ fn batch_rows_equal_on_one_and_two_threads() {
             ..Noise::default()
         },
         plant: None,
+        law: None,
         guard: false,
         random_start: true,
         random_occupancy: Some(0.5),

@@ -231,7 +231,7 @@ pub fn track_path(
     let mut corrections = 0;
     while !runs.is_empty()
         && !cut(opts, t)
-        && !within(&plant.measure(pose).pose)
+        && !within(&measured_at_rest(plant, pose))
         && corrections < opts.max_corrections
     {
         corrections += 1;
@@ -253,7 +253,7 @@ pub fn track_path(
             runs.push(r);
         }
     }
-    let seen = plant.measure(pose).pose;
+    let seen = measured_at_rest(plant, pose);
     Ok(TrackRun {
         reached: !runs.is_empty() && within(&seen),
         reached_true: !runs.is_empty() && within(&pose),
@@ -264,6 +264,26 @@ pub fn track_path(
         corrections,
         segments: runs,
     })
+}
+
+/// Measurements averaged for a decision at standstill (one second at 0.05 s): a car at
+/// rest averages its localisation before it decides it has parked, so that white noise
+/// does not decide; a bias still does.
+const REST_SAMPLES: usize = 20;
+
+/// The pose as the car measures it at rest: the mean of [`REST_SAMPLES`] measurements
+/// (heading by its circular mean).
+fn measured_at_rest(plant: &mut dyn Plant, pose: Pose) -> Pose {
+    let (mut x, mut y, mut c, mut s) = (0.0, 0.0, 0.0, 0.0);
+    for _ in 0..REST_SAMPLES {
+        let m = plant.measure(pose).pose;
+        x += m.x;
+        y += m.y;
+        c += m.theta.cos();
+        s += m.theta.sin();
+    }
+    let n = REST_SAMPLES as f64;
+    Pose::new(x / n, y / n, s.atan2(c))
 }
 
 /// Whether the drive has been told to stop by time `t`.

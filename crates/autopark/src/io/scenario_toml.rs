@@ -193,7 +193,17 @@ pub fn parse(text: &str, file: &str) -> Result<Scenario, ScenarioError> {
 /// Checks a parsed file.
 pub fn check(raw: ScenarioFile, file: &str) -> Result<Scenario, ScenarioError> {
     let c = Check { file };
-    let vehicle = c.vehicle(&raw.vehicle)?;
+    let mut vehicle = c.vehicle(&raw.vehicle)?;
+    let r = raw.planner.curvature_reserve;
+    if !(r.is_finite() && (0.0..0.5).contains(&r)) {
+        return Err(c.bad(
+            "planner.curvature_reserve".into(),
+            r.to_string(),
+            "must lie in [0, 0.5)",
+        ));
+    }
+    // The scenario's car is the planner's: its lock keeps the reserve.
+    vehicle.phi_max_rad = ((1.0 - r) * vehicle.phi_max_rad.tan()).atan();
     let drivable = c.polygon("drivable".into(), &raw.drivable)?;
     c.settings(&raw)?;
     let obstacles = c.obstacles(&raw.obstacles)?;

@@ -113,6 +113,24 @@ impl Scenario {
         }
     }
 
+    /// The car as driven: the planner's car with the whole lock, without the planner's
+    /// curvature reserve.
+    pub fn driven_vehicle(&self) -> Vehicle {
+        let r = self.planner.curvature_reserve;
+        Vehicle {
+            phi_max_rad: (self.vehicle.phi_max_rad.tan() / (1.0 - r)).atan(),
+            ..self.vehicle
+        }
+    }
+
+    /// Plans with curvature reserve `r` from now on (see
+    /// [`PlannerSettings::curvature_reserve`]); the driven car keeps its whole lock.
+    pub fn set_curvature_reserve(&mut self, r: f64) {
+        let lock = self.driven_vehicle().phi_max_rad;
+        self.planner.curvature_reserve = r;
+        self.vehicle.phi_max_rad = ((1.0 - r) * lock.tan()).atan();
+    }
+
     /// The space with this id.
     pub fn space(&self, id: &str) -> Option<&Space> {
         self.spaces.iter().find(|s| s.id == id)

@@ -50,6 +50,11 @@ pub struct PlannerSettings {
     pub generations: usize,
     /// Eq. 11 weights W1 (distance), W2 (gear changes), W3 (steering).
     pub weights: [f64; 3],
+    /// Share of the largest curvature the planner leaves unused, so that a car whose
+    /// steering is weaker or wheelbase longer than believed can still follow a full-lock
+    /// plan and correct it: the planner's lock is `atan((1 - r) tan(lock))`, the car
+    /// keeps the whole lock. In [0, 0.5).
+    pub curvature_reserve: f64,
 }
 
 impl Default for PlannerSettings {
@@ -60,6 +65,7 @@ impl Default for PlannerSettings {
             population: 20,
             generations: 50,
             weights: [1.0, 1.0, 1.0],
+            curvature_reserve: 0.0,
         }
     }
 }

@@ -242,7 +242,7 @@ impl<'a> ClosedLoop<'a> {
         opts.cut_at_s = cut_at_s;
         track_path(
             controller,
-            &self.scenario.vehicle,
+            &self.scenario.driven_vehicle(),
             self.pose,
             &plan.path,
             &opts,

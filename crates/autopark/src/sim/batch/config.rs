@@ -67,6 +67,9 @@ pub struct BatchConfig {
     /// The car driven (`None`: the scenario's `[plant]`).
     #[serde(default)]
     pub plant: Option<PlantParams>,
+    /// The steering law (`None`: the simulator's, fuzzy with feed-forward).
+    #[serde(default)]
+    pub law: Option<crate::control::SteeringLaw>,
     /// The safety guard on (see [`crate::sim::SimOptions::guard`]).
     #[serde(default = "guard_on")]
     pub guard: bool,
@@ -97,6 +100,7 @@ impl Default for BatchConfig {
             seed: 0,
             noise: Noise::default(),
             plant: None,
+            law: None,
             guard: true,
             random_start: false,
             random_occupancy: None,

@@ -76,6 +76,9 @@ fn simulate_variation(
     opts.set_plant(cfg.plant.unwrap_or(sc.plant).with_noise(&cfg.noise));
     opts.plant_seed = v.seed;
     opts.guard = cfg.guard;
+    if let Some(law) = cfg.law {
+        opts.track.law = law;
+    }
     let mut ctrl = controller.clone();
     match KernelRoutes::new(sc) {
         Ok(mut source) => Ok(simulate_with_caches(
@@ -172,6 +175,7 @@ mod tests {
             seed: 3,
             noise: Noise::default(),
             plant: None,
+            law: None,
             guard: true,
             random_start: true,
             random_occupancy: Some(0.5),
