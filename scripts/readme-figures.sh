@@ -111,16 +111,31 @@ if [ "${ALL:-}" != 1 ]; then
   echo
   echo "Reliability and Performance figures: run with ALL=1 (about 15 minutes; timings want"
   echo "an otherwise idle machine):"
-  echo "  $ autopark batch scenarios/paper-lot.toml --runs 10000 --random-start --random-occupancy 0.5 --events-rate 0.3"
+  echo "  $ autopark batch scenarios/paper-lot.toml --runs 10000 --random-start --random-occupancy 0.5 --events-rate 0.3 --plant ideal"
   echo "  $ cargo bench --workspace"
+  echo "and the real-car batches (1000 runs realistic and harsh, 200 per steering law)."
   exit 0
 fi
 
 echo
+echo "The real car (guard off, reserve 0.2):"
+real=(--random-start --random-occupancy 0.5 --events-rate 0.3 --no-guard --curvature-reserve 0.2)
+for p in realistic harsh; do
+  echo "  $ autopark batch scenarios/paper-lot.toml --runs 1000 ${real[*]} --plant $p"
+  "$bin" batch "$here/scenarios/paper-lot.toml" --runs 1000 "${real[@]}" --plant "$p" \
+    --out "$out/real-$p" 2>/dev/null | grep -E '^(parked|collisions|guard)' | sed 's/^/  /'
+done
+for law in fuzzy-ff rear-wheel ff pure-pursuit stanley fuzzy; do
+  echo "  $ autopark batch scenarios/paper-lot.toml --runs 200 ${real[*]} --law $law"
+  "$bin" batch "$here/scenarios/paper-lot.toml" --runs 200 "${real[@]}" --law "$law" \
+    --out "$out/law-$law" 2>/dev/null | grep -E '^(parked|collisions|final)' | sed 's/^/  /'
+done
+
+echo
 echo "Reliability:"
-echo "  $ autopark batch scenarios/paper-lot.toml --runs 10000 --random-start --random-occupancy 0.5 --events-rate 0.3"
+echo "  $ autopark batch scenarios/paper-lot.toml --runs 10000 --random-start --random-occupancy 0.5 --events-rate 0.3 --plant ideal"
 "$bin" batch "$here/scenarios/paper-lot.toml" --runs 10000 --random-start --random-occupancy 0.5 \
-  --events-rate 0.3 --out "$out/batch" 2>/dev/null | sed 's/^/  /'
+  --events-rate 0.3 --plant ideal --out "$out/batch" 2>/dev/null | sed 's/^/  /'
 
 echo
 echo "Performance (criterion means):"
