@@ -15,6 +15,7 @@ mod regions;
 mod report;
 mod run;
 mod tpcap;
+mod track_bench;
 mod tune;
 
 use anyhow::Result;
@@ -56,6 +57,8 @@ enum Command {
     Batch(batch::Args),
     /// Solve a TPCAP benchmark case with hybrid A*; write run.json, trajectory.csv, solution.csv.
     Tpcap(tpcap::Args),
+    /// Compare steering laws on the same plans and cars; write track_bench.csv, summary.json, tracking.png.
+    TrackBench(track_bench::Args),
 }
 
 fn main() {
@@ -83,6 +86,7 @@ fn main() {
         Command::Plan(a) => plan::run(a),
         Command::Tpcap(a) => tpcap::run(a),
         Command::Batch(a) => batch::run(a),
+        Command::TrackBench(a) => track_bench::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

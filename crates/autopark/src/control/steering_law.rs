@@ -124,6 +124,9 @@ pub struct LawInput<'a> {
     /// The fuzzy controller's answer for a car on the reference toward the goal (only
     /// computed for [`SteeringLaw::FuzzyFf`]).
     pub fuzzy_ref: Option<&'a Steering>,
+    /// Estimated true over believed curvature gain (1 without adaptation): the laws that
+    /// turn a wanted curvature into a wheel angle divide by it.
+    pub curvature_gain: f64,
 }
 
 fn motion_heading(theta: f64, gear: Gear) -> f64 {
@@ -154,7 +157,7 @@ pub fn steer(law: SteeringLaw, vehicle: &Vehicle, x: &LawInput) -> f64 {
             let to_goal = x.goal.position() - x.seen.position();
             let ld = to_goal.length().max(1e-3);
             let alpha = wrap_pi(to_goal.y.atan2(to_goal.x) - psi);
-            (2.0 * l * alpha.sin() / ld).atan()
+            (2.0 * l * alpha.sin() / ld / x.curvature_gain).atan()
         }
         SteeringLaw::Stanley => {
             let front = x.seen.position() + l * unit(psi);
@@ -186,7 +189,7 @@ pub fn steer(law: SteeringLaw, vehicle: &Vehicle, x: &LawInput) -> f64 {
             let omega_per_v = k * th_e.cos() / (1.0 - k * e).max(0.1)
                 - REAR_WHEEL_K_THETA * th_e
                 - REAR_WHEEL_K_E * sinc * e;
-            (l * omega_per_v).atan()
+            (l * omega_per_v / x.curvature_gain).atan()
         }
     };
     sign * delta

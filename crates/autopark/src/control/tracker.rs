@@ -42,6 +42,7 @@
 //! arcs family, which are shorter than the distance the closed loop needs to settle, so
 //! the simulator drives with feed-forward.
 
+use super::curvature_gain::CurvatureGain;
 use super::goal_seek::{DriveOptions, StepRecord, Tolerance};
 use super::plant::{ActuatorModel, Command, Plant};
 use super::speed_profile::{braking_speed, SpeedProfile};
@@ -84,6 +85,11 @@ pub struct TrackOptions {
     /// replays an event or a guard stop on a car that rolls on.
     #[serde(default)]
     pub cut_at_s: Option<f64>,
+    /// Divide the laws' curvature-to-steering conversion by an online estimate of the
+    /// car's true curvature gain ([`super::curvature_gain`]); off, the planner's Eq. 1
+    /// is trusted.
+    #[serde(default)]
+    pub adapt_gain: bool,
 }
 
 fn pursuit() -> SteeringLaw {
@@ -103,6 +109,7 @@ impl Default for TrackOptions {
             law: SteeringLaw::FuzzyPursuit,
             actuator: ActuatorModel::default(),
             cut_at_s: None,
+            adapt_gain: false,
         }
     }
 }
@@ -120,6 +127,7 @@ impl TrackOptions {
         TrackOptions {
             law,
             max_corrections: 0,
+            adapt_gain: true,
             ..TrackOptions::default()
         }
     }
@@ -204,6 +212,7 @@ pub fn track_path(
     let mut pose = start;
     let mut t = 0.0;
     let mut runs = Vec::new();
+    let mut gain = CurvatureGain::default();
     let n = path.segments.len();
     for (k, seg) in path.segments.iter().enumerate() {
         if seg.points.len() < 2 {
@@ -211,7 +220,7 @@ pub fn track_path(
         }
         let tol = if k + 1 == n { ft } else { opts.drive.tolerance };
         runs.push(follow(
-            ctrl, vehicle, &mut pose, &mut t, seg, tol, cruise, opts, plant,
+            ctrl, vehicle, &mut pose, &mut t, seg, tol, cruise, opts, plant, &mut gain,
         )?);
         if cut(opts, t) {
             break;
@@ -247,7 +256,7 @@ pub fn track_path(
         let back = Segment::line(turn, d, final_gear, 0.05);
         for (seg, tol) in [(out, opts.drive.tolerance), (back, ft)] {
             let mut r = follow(
-                ctrl, vehicle, &mut pose, &mut t, &seg, tol, cruise, opts, plant,
+                ctrl, vehicle, &mut pose, &mut t, &seg, tol, cruise, opts, plant, &mut gain,
             )?;
             r.correction = true;
             runs.push(r);
@@ -303,11 +312,12 @@ fn follow(
     cruise: f64,
     opts: &TrackOptions,
     plant: &mut dyn Plant,
+    gain: &mut CurvatureGain,
 ) -> Result<SegmentRun, ControllerError> {
     if opts.law == SteeringLaw::FuzzyPursuit {
         pursue_segment(ctrl, vehicle, pose, t, seg, tol, cruise, opts, plant)
     } else {
-        follow_segment(ctrl, vehicle, pose, t, seg, tol, cruise, opts, plant)
+        follow_segment(ctrl, vehicle, pose, t, seg, tol, cruise, opts, plant, gain)
     }
 }
 
@@ -485,6 +495,7 @@ fn follow_segment(
     cruise: f64,
     opts: &TrackOptions,
     plant: &mut dyn Plant,
+    gain: &mut CurvatureGain,
 ) -> Result<SegmentRun, ControllerError> {
     let len = seg.length_m();
     let end = seg.end().unwrap_or(*pose);
@@ -509,6 +520,8 @@ fn follow_segment(
         }
         let m = plant.measure(*pose);
         let seen = m.pose;
+        gain.observe(vehicle, seen.theta, m.phi_rad, m.v_mps, dt);
+        let k_gain = if opts.adapt_gain { gain.k() } else { 1.0 };
         let (s_car, _) = seg.project(seen.position(), &mut j, 80);
         max_dev = max_dev.max(seg.distance_to(pose.position()));
         let along = gear.sign() * seen.to_local(&end).x; // < 0 before the end line
@@ -528,6 +541,7 @@ fn follow_segment(
                     v_mps: 0.0,
                 };
                 rest(vehicle, gear, pose, t, &mut steps, turn, true, dt, plant);
+                gain.pause();
                 phi_cmd = st.phi_rad;
                 continue;
             }
@@ -571,7 +585,7 @@ fn follow_segment(
             let ds = (v_mag * phi_ff.cos() * dt).max(1e-6);
             let ahead = reference_at(s_pre + ds);
             kappa_m = wrap_pi(ahead.theta - pre.theta) / ds;
-            phi_ff = vehicle.steer_for_curvature(kappa_m / gear.sign());
+            phi_ff = vehicle.steer_for_curvature(kappa_m / gear.sign() / k_gain);
         }
         let input = LawInput {
             seen,
@@ -585,6 +599,7 @@ fn follow_segment(
             phi_ff,
             fuzzy_car: &fuzzy_car,
             fuzzy_ref: fuzzy_ref.as_ref(),
+            curvature_gain: k_gain,
         };
         phi_cmd = steering_law::steer(opts.law, vehicle, &input);
         let cmd = Command {
@@ -611,6 +626,7 @@ fn follow_segment(
         v_mps: 0.0,
     };
     rest(vehicle, gear, pose, t, &mut steps, hold, false, dt, plant);
+    gain.pause();
     steps.push(StepRecord {
         t: *t,
         pose: *pose,

@@ -1,0 +1,308 @@
+//! Steering laws compared on the same paths and the same cars: for each seeded variation
+//! of a lot (start pose, occupancy) the planner plans once, and every law drives that
+//! plan on its own copy of the same plant (same seed, so the same sensor noise draws as
+//! far as the drives coincide). No events and no re-planning: this measures tracking,
+//! not the closed loop, so a difference between two rows is the laws' alone.
+//!
+//! Per law: parked within the tolerance (judged on the true pose at the plan's end),
+//! runs in which the guard would have stopped the car (a driven motion that touched),
+//! lateral deviation of the true rear axle from the reference (pooled over every step
+//! of every run), final errors and the drive's simulated time.
+
+use crate::collision::{Margins, ValidityChecker};
+use crate::control::{track_path, SteeringLaw, TrackOptions, TrackRun, TwoStageController};
+use crate::kernel::routes::KernelRoutes;
+use crate::kernel::Kernel;
+use crate::model::lot_state::LotState;
+use crate::model::path::{Path, Segment};
+use crate::model::plant::PlantParams;
+use crate::model::scenario::Scenario;
+use crate::planning::optimiser::OptimiserConfig;
+use crate::sim::batch::{
+    apply, percentile, variation, wilson_95, BatchConfig, BatchError, CacheStore, CacheStrategy,
+    MAX_RUNS,
+};
+use crate::sim::car::SimulatedCar;
+use crate::sim::SimOptions;
+use serde::{Deserialize, Serialize};
+
+/// What to compare.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BenchConfig {
+    /// Variations (each planned once, driven by every law).
+    pub runs: usize,
+    /// Seed; variation `i` draws from `(seed, i)` as a batch run does.
+    pub seed: u64,
+    /// The car.
+    pub plant: PlantParams,
+    /// The laws, in the table's order.
+    pub laws: Vec<SteeringLaw>,
+    /// Draw the start in the aisle (else the scenario's).
+    pub random_start: bool,
+    /// Occupancy probability (`None`: the scenario's).
+    pub random_occupancy: Option<f64>,
+}
+
+/// One law on one variation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BenchRun {
+    /// Variation index.
+    pub index: u64,
+    /// The law.
+    pub law: SteeringLaw,
+    /// Whether a plan was found (the other fields are empty when not).
+    pub planned: bool,
+    /// Within 0.1 m / 2 deg at the end, on the true pose.
+    pub parked: bool,
+    /// Driven motions whose swept footprint touched (the guard would have stopped).
+    pub touching_motions: usize,
+    /// Lateral deviation of every driven step from its reference, metres.
+    pub lateral_m: Vec<f64>,
+    /// Final distance and heading error (degrees).
+    pub final_error: (f64, f64),
+    /// Simulated time of the drive, s.
+    pub time_s: f64,
+    /// For variation 0 only (the figure): the true rear-axle positions driven...
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub xy: Vec<[f64; 2]>,
+    /// ...and the reference's.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub reference_xy: Vec<[f64; 2]>,
+}
+
+/// One row of the table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LawSummary {
+    /// The law.
+    pub law: SteeringLaw,
+    /// Variations with a plan.
+    pub runs: usize,
+    /// Parked within tolerance.
+    pub parked: usize,
+    /// 95 % Wilson interval of parked / runs.
+    pub parked_95: [f64; 2],
+    /// Runs in which the guard would have stopped the car.
+    pub guard_stops: usize,
+    /// Lateral deviation p50, p95, max over every step, metres.
+    pub lateral_m: [f64; 3],
+    /// Final position error p50, p95, metres.
+    pub final_m: [f64; 2],
+    /// Final heading error p50, p95, degrees.
+    pub final_deg: [f64; 2],
+    /// Drive time p50, s.
+    pub time_s_p50: f64,
+}
+
+impl BenchConfig {
+    /// Checks the sizes and the plant.
+    pub fn validate(&self) -> Result<(), BatchError> {
+        let bad = |field: &str, value: String, rule: &str| BatchError::Invalid {
+            field: field.into(),
+            value,
+            rule: rule.into(),
+        };
+        if self.runs == 0 || self.runs > MAX_RUNS {
+            return Err(bad(
+                "runs",
+                self.runs.to_string(),
+                "must lie in 1..=10000000",
+            ));
+        }
+        if self.laws.is_empty() {
+            return Err(bad("laws", "[]".into(), "must name at least one law"));
+        }
+        if let Some(p) = self.random_occupancy {
+            if !(0.0..=1.0).contains(&p) {
+                return Err(bad("random_occupancy", p.to_string(), "must lie in [0, 1]"));
+            }
+        }
+        self.plant
+            .check()
+            .map_err(|(f, v, r)| bad(&format!("plant.{f}"), v.to_string(), r))
+    }
+}
+
+/// Lateral distance of each driven step of `track` from its reference segment of `path`.
+fn lateral(track: &TrackRun, path: &Path) -> Vec<f64> {
+    let refs: Vec<&Segment> = path
+        .segments
+        .iter()
+        .filter(|s| s.points.len() >= 2)
+        .collect();
+    track
+        .segments
+        .iter()
+        .zip(refs)
+        .flat_map(|(run, seg)| {
+            run.steps
+                .iter()
+                .filter(|st| st.v_mps != 0.0)
+                .map(|st| seg.distance_to(st.pose.position()))
+        })
+        .collect()
+}
+
+fn drive_one(
+    sc: &Scenario,
+    path: &Path,
+    law: SteeringLaw,
+    cfg: &BenchConfig,
+    seed: u64,
+    controller: &TwoStageController,
+) -> Option<(TrackRun, usize)> {
+    let mut opts = SimOptions::from_scenario(sc);
+    opts.set_plant(cfg.plant);
+    opts.track.law = law;
+    let track_opts: TrackOptions = opts.track;
+    let mut car = SimulatedCar::new(cfg.plant, seed);
+    let mut ctrl = controller.clone();
+    let track = track_path(
+        &mut ctrl,
+        &sc.driven_vehicle(),
+        sc.start,
+        path,
+        &track_opts,
+        &mut car,
+    )
+    .ok()?;
+    let world = LotState::new(sc).world(sc);
+    let guard = ValidityChecker::new(&sc.vehicle, &world, Margins::uniform(1e-3));
+    let steps: Vec<_> = track.steps().collect();
+    let touching = steps
+        .windows(2)
+        .filter(|w| {
+            let piece = Segment::from_samples(w[0].gear, [(w[0].pose, 0.0), (w[1].pose, 0.0)]);
+            guard.check_segment(&piece, 0).is_err()
+        })
+        .count();
+    Some((track, touching))
+}
+
+/// Runs the comparison in parallel over the variations; rows in (variation, law) order.
+pub fn run_bench(
+    base: &Scenario,
+    cfg: &BenchConfig,
+    controller: &TwoStageController,
+    on_done: &(dyn Fn() + Sync),
+) -> Result<Vec<BenchRun>, BatchError> {
+    use rayon::prelude::*;
+    cfg.validate()?;
+    let batch = BatchConfig {
+        runs: cfg.runs,
+        seed: cfg.seed,
+        random_start: cfg.random_start,
+        random_occupancy: cfg.random_occupancy,
+        ..BatchConfig::default()
+    };
+    let store = CacheStore::new(base, CacheStrategy::default());
+    let kernel = Kernel::new(base).ok();
+    let rows = (0..cfg.runs as u64)
+        .into_par_iter()
+        .flat_map_iter(|i| {
+            let v = variation(base, &batch, i, kernel.as_ref());
+            let sc = apply(base, &v, None);
+            let plan = KernelRoutes::new(&sc).ok().and_then(|mut source| {
+                let lot = LotState::new(&sc);
+                let mut ocfg = OptimiserConfig::from_scenario(&sc);
+                ocfg.seed = v.seed;
+                crate::planning::plan(
+                    &mut source,
+                    &sc,
+                    &lot.world(&sc),
+                    &store.caches_for(&sc),
+                    sc.start,
+                    lot.occupancy(),
+                    &ocfg,
+                )
+                .1
+                .ok()
+            });
+            let rows: Vec<BenchRun> = cfg
+                .laws
+                .iter()
+                .map(|&law| {
+                    let empty = BenchRun {
+                        index: i,
+                        law,
+                        planned: false,
+                        parked: false,
+                        touching_motions: 0,
+                        lateral_m: Vec::new(),
+                        final_error: (f64::NAN, f64::NAN),
+                        time_s: f64::NAN,
+                        xy: Vec::new(),
+                        reference_xy: Vec::new(),
+                    };
+                    let Some(plan) = &plan else { return empty };
+                    match drive_one(&sc, &plan.path, law, cfg, v.seed, controller) {
+                        Some((track, touching)) => BenchRun {
+                            planned: true,
+                            parked: track.reached_true,
+                            touching_motions: touching,
+                            lateral_m: lateral(&track, &plan.path),
+                            final_error: (
+                                track.final_distance_m,
+                                track.final_heading_error_rad.to_degrees(),
+                            ),
+                            time_s: track.steps().last().map_or(0.0, |s| s.t),
+                            xy: if i == 0 {
+                                track.steps().map(|s| [s.pose.x, s.pose.y]).collect()
+                            } else {
+                                Vec::new()
+                            },
+                            reference_xy: if i == 0 {
+                                plan.path
+                                    .segments
+                                    .iter()
+                                    .flat_map(|s| s.points.iter())
+                                    .map(|p| [p.pose.x, p.pose.y])
+                                    .collect()
+                            } else {
+                                Vec::new()
+                            },
+                            ..empty
+                        },
+                        None => empty,
+                    }
+                })
+                .collect();
+            on_done();
+            rows
+        })
+        .collect();
+    Ok(rows)
+}
+
+/// The table: one row per law, in `laws` order.
+pub fn summarise_bench(rows: &[BenchRun], laws: &[SteeringLaw]) -> Vec<LawSummary> {
+    laws.iter()
+        .map(|&law| {
+            let mine: Vec<&BenchRun> = rows.iter().filter(|r| r.law == law && r.planned).collect();
+            let parked = mine.iter().filter(|r| r.parked).count();
+            let (lo, hi) = wilson_95(parked, mine.len());
+            let lat: Vec<f64> = mine
+                .iter()
+                .flat_map(|r| r.lateral_m.iter().copied())
+                .collect();
+            let q = |v: &[f64], p: f64| percentile(v, p).unwrap_or(f64::NAN);
+            let fm: Vec<f64> = mine.iter().map(|r| r.final_error.0).collect();
+            let fd: Vec<f64> = mine.iter().map(|r| r.final_error.1).collect();
+            let ts: Vec<f64> = mine.iter().map(|r| r.time_s).collect();
+            LawSummary {
+                law,
+                runs: mine.len(),
+                parked,
+                parked_95: [lo, hi],
+                guard_stops: mine.iter().filter(|r| r.touching_motions > 0).count(),
+                lateral_m: [
+                    q(&lat, 50.0),
+                    q(&lat, 95.0),
+                    lat.iter().copied().fold(f64::NAN, f64::max),
+                ],
+                final_m: [q(&fm, 50.0), q(&fm, 95.0)],
+                final_deg: [q(&fd, 50.0), q(&fd, 95.0)],
+                time_s_p50: q(&ts, 50.0),
+            }
+        })
+        .collect()
+}
