@@ -2,6 +2,7 @@
 //! the one path tracker, goal seeking and GA tuning of the membership functions
 //! (Eqs. 16-18).
 
+mod at_rest;
 pub mod curvature_gain;
 pub mod goal_seek;
 pub mod plant;

@@ -42,6 +42,7 @@
 //! arcs family, which are shorter than the distance the closed loop needs to settle, so
 //! the simulator drives with feed-forward.
 
+use super::at_rest::{measured_at_rest, rest};
 use super::curvature_gain::CurvatureGain;
 use super::goal_seek::{DriveOptions, StepRecord, Tolerance};
 use super::plant::{ActuatorModel, Command, Plant};
@@ -275,26 +276,6 @@ pub fn track_path(
     })
 }
 
-/// Measurements averaged for a decision at standstill (one second at 0.05 s): a car at
-/// rest averages its localisation before it decides it has parked, so that white noise
-/// does not decide; a bias still does.
-const REST_SAMPLES: usize = 20;
-
-/// The pose as the car measures it at rest: the mean of [`REST_SAMPLES`] measurements
-/// (heading by its circular mean).
-fn measured_at_rest(plant: &mut dyn Plant, pose: Pose) -> Pose {
-    let (mut x, mut y, mut c, mut s) = (0.0, 0.0, 0.0, 0.0);
-    for _ in 0..REST_SAMPLES {
-        let m = plant.measure(pose).pose;
-        x += m.x;
-        y += m.y;
-        c += m.theta.cos();
-        s += m.theta.sin();
-    }
-    let n = REST_SAMPLES as f64;
-    Pose::new(x / n, y / n, s.atan2(c))
-}
-
 /// Whether the drive has been told to stop by time `t`.
 fn cut(opts: &TrackOptions, t: f64) -> bool {
     opts.cut_at_s.is_some_and(|c| t >= c - 1e-9)
@@ -437,49 +418,28 @@ fn stopped(
 /// Arc length before a segment's end from which crossing its end line ends the segment.
 const END_ZONE_M: f64 = 1.0;
 
-/// Steps at standstill a stop or a steering change may take: 20 s.
-const MAX_REST_STEPS_S: f64 = 20.0;
-/// How close the measured wheel angle must come to a stop's angle before driving on, rad.
-const STEER_AT_REST_TOL_RAD: f64 = 0.01;
-
-/// Commands `cmd` (speed zero) until the car stands still and, with `turn`, its measured
-/// wheel angle is within [`STEER_AT_REST_TOL_RAD`] of the command's (within the lock);
-/// each step is recorded. Nothing is recorded for a car already there (the ideal car,
-/// which stops at once, always is when only stopping).
-#[allow(clippy::too_many_arguments)]
-fn rest(
+/// The feed-forward steering at arc length `s` for a step of `ds_m` (front-wheel travel)
+/// and the reference's `d theta / ds` there: the curvature that turns the car by the
+/// reference's heading change over the step's rear-axle travel (`v cos(phi) dt` in
+/// Eq. 1), divided by the car's estimated curvature gain `k_gain`.
+fn feed_forward(
     vehicle: &Vehicle,
+    reference_at: &dyn Fn(f64) -> Pose,
+    s: f64,
+    ds_m: f64,
     gear: Gear,
-    pose: &mut Pose,
-    t: &mut f64,
-    steps: &mut Vec<StepRecord>,
-    cmd: Command,
-    turn: bool,
-    dt: f64,
-    plant: &mut dyn Plant,
-) {
-    let max = (MAX_REST_STEPS_S / dt).ceil() as usize;
-    let target = cmd.phi_rad.clamp(-vehicle.phi_max_rad, vehicle.phi_max_rad);
-    for _ in 0..max {
-        let turning = turn && (plant.measure(*pose).phi_rad - target).abs() > STEER_AT_REST_TOL_RAD;
-        if plant.at_rest() && !turning {
-            return;
-        }
-        let a = plant.step(*pose, cmd, dt, vehicle);
-        steps.push(StepRecord {
-            t: *t,
-            pose: *pose,
-            phi_rad: a.phi_rad,
-            v_mps: a.v_mps,
-            gear,
-            d_e_m: 0.0,
-            u1_rad: 0.0,
-            u2_rad: 0.0,
-            theta_e_rad: 0.0,
-        });
-        *pose = a.pose;
-        *t += dt;
+    k_gain: f64,
+) -> (f64, f64) {
+    let pre = reference_at(s);
+    let mut phi_ff = 0.0f64;
+    let mut kappa_m = 0.0;
+    for _ in 0..2 {
+        let ds = (ds_m * phi_ff.cos()).max(1e-6);
+        let ahead = reference_at(s + ds);
+        kappa_m = wrap_pi(ahead.theta - pre.theta) / ds;
+        phi_ff = vehicle.steer_for_curvature(kappa_m / gear.sign() / k_gain);
     }
+    (phi_ff, kappa_m)
 }
 
 /// One gear run by a steering law of [`steering_law`], with the speed profile and the
@@ -578,15 +538,8 @@ fn follow_segment(
         let s_pre = (s_car + v_mag * act.steer_delay_s)
             .min(to_stop + s_car - 1e-6)
             .max(s_car);
-        let pre = reference_at(s_pre);
-        let mut phi_ff = 0.0f64;
-        let mut kappa_m = 0.0;
-        for _ in 0..2 {
-            let ds = (v_mag * phi_ff.cos() * dt).max(1e-6);
-            let ahead = reference_at(s_pre + ds);
-            kappa_m = wrap_pi(ahead.theta - pre.theta) / ds;
-            phi_ff = vehicle.steer_for_curvature(kappa_m / gear.sign() / k_gain);
-        }
+        let (phi_ff, kappa_m) =
+            feed_forward(vehicle, &reference_at, s_pre, v_mag * dt, gear, k_gain);
         let input = LawInput {
             seen,
             gear,

@@ -1,0 +1,72 @@
+//! The car at standstill: stopping (a car with a speed lag rolls on), steering in place
+//! to a stop's wheel angle, and reading the localisation before deciding it has parked.
+
+use super::goal_seek::StepRecord;
+use super::plant::{Command, Plant};
+use crate::model::path::Gear;
+use crate::model::vehicle::{Pose, Vehicle};
+
+/// Measurements averaged for a decision at standstill (one second at 0.05 s): a car at
+/// rest averages its localisation before it decides it has parked, so that white noise
+/// does not decide; a bias still does.
+const REST_SAMPLES: usize = 20;
+
+/// The pose as the car measures it at rest: the mean of [`REST_SAMPLES`] measurements
+/// (heading by its circular mean).
+pub(super) fn measured_at_rest(plant: &mut dyn Plant, pose: Pose) -> Pose {
+    let (mut x, mut y, mut c, mut s) = (0.0, 0.0, 0.0, 0.0);
+    for _ in 0..REST_SAMPLES {
+        let m = plant.measure(pose).pose;
+        x += m.x;
+        y += m.y;
+        c += m.theta.cos();
+        s += m.theta.sin();
+    }
+    let n = REST_SAMPLES as f64;
+    Pose::new(x / n, y / n, s.atan2(c))
+}
+
+/// Steps at standstill a stop or a steering change may take: 20 s.
+const MAX_REST_STEPS_S: f64 = 20.0;
+/// How close the measured wheel angle must come to a stop's angle before driving on, rad.
+const STEER_AT_REST_TOL_RAD: f64 = 0.01;
+
+/// Commands `cmd` (speed zero) until the car stands still and, with `turn`, its measured
+/// wheel angle is within [`STEER_AT_REST_TOL_RAD`] of the command's (within the lock);
+/// each step is recorded. Nothing is recorded for a car already there (the ideal car,
+/// which stops at once, always is when only stopping).
+#[allow(clippy::too_many_arguments)]
+pub(super) fn rest(
+    vehicle: &Vehicle,
+    gear: Gear,
+    pose: &mut Pose,
+    t: &mut f64,
+    steps: &mut Vec<StepRecord>,
+    cmd: Command,
+    turn: bool,
+    dt: f64,
+    plant: &mut dyn Plant,
+) {
+    let max = (MAX_REST_STEPS_S / dt).ceil() as usize;
+    let target = cmd.phi_rad.clamp(-vehicle.phi_max_rad, vehicle.phi_max_rad);
+    for _ in 0..max {
+        let turning = turn && (plant.measure(*pose).phi_rad - target).abs() > STEER_AT_REST_TOL_RAD;
+        if plant.at_rest() && !turning {
+            return;
+        }
+        let a = plant.step(*pose, cmd, dt, vehicle);
+        steps.push(StepRecord {
+            t: *t,
+            pose: *pose,
+            phi_rad: a.phi_rad,
+            v_mps: a.v_mps,
+            gear,
+            d_e_m: 0.0,
+            u1_rad: 0.0,
+            u2_rad: 0.0,
+            theta_e_rad: 0.0,
+        });
+        *pose = a.pose;
+        *t += dt;
+    }
+}
