@@ -12,9 +12,11 @@ use autopark::control::{seek_goal, DriveOptions, TrackOptions, TwoStageControlle
 use autopark::manoeuvre::quintic::Quintic;
 use autopark::manoeuvre::regions::{region_map, world_for_space, Grid, Manoeuvre};
 use autopark::model::path::{Gear, Path as RefPath};
+use autopark::model::plant::PlantParams;
 use autopark::model::scenario::Scenario;
 use autopark::model::settings::Family;
 use autopark::model::vehicle::{Pose, Vehicle};
+use autopark::sim::car::SimulatedCar;
 use clap::Parser;
 use glam::DVec2;
 use plotters::prelude::*;
@@ -300,14 +302,17 @@ fn fig19_tuning(p: &Paper, tune_generations: usize) -> Result<Entry> {
 /// Fig. 22: reverse tracking of the quintic.
 fn fig22_tracking(p: &Paper) -> Result<Entry> {
     println!("[5/8] Fig. 22: reverse tracking of the quintic");
-    let nums22 = fig22(&p.out.join("fig22-tracking.png"))?;
+    let ideal = PlantParams::ideal();
+    let nums22 = fig22(&p.out.join("fig22-tracking.png"), &ideal)?;
+    let real = PlantParams::realistic();
+    let nums_real = fig22(&p.out.join("fig22-tracking-realistic.png"), &real)?;
     Ok(Entry {
         paper: "Fig. 22",
-        what: "parallel parking from (10, 4, -10 deg) and (8, 6.5, 60 deg) to (0, 0, 0): tracked vs reference",
+        what: "parallel parking from (10, 4, -10 deg) and (8, 6.5, 60 deg) to (0, 0, 0): tracked vs reference, on the ideal car (left image) and on the realistic car (right image: rate-limited, lagging steering, weaker steering, longer wheelbase, noisy biased localisation; seed 0)",
         command: "autopark paper (drawn here)".into(),
-        images: vec!["fig22-tracking.png".into()],
+        images: vec!["fig22-tracking.png".into(), "fig22-tracking-realistic.png".into()],
         links: vec![],
-        numbers: nums22,
+        numbers: format!("ideal car: {nums22}realistic car: {nums_real}"),
     })
 }
 
@@ -451,8 +456,9 @@ fn index_page(entries: &[Entry]) -> String {
 }
 
 /// Fig. 22: the Eq. 6 quintic from two starts to (0, 0, 0), tracked in reverse by the
-/// paper's fuzzy tracker (with its end corrections) and by our feed-forward tracker.
-fn fig22(path: &Path) -> Result<String> {
+/// paper's fuzzy tracker (with its end corrections) and by our feed-forward tracker, on
+/// the car `plant` (noise seed 0; each tracker on its own copy of the car).
+fn fig22(path: &Path, plant: &PlantParams) -> Result<String> {
     init_font();
     let car = Vehicle::camry();
     let goal = Pose::new(0.0, 0.0, 0.0);
@@ -463,14 +469,28 @@ fn fig22(path: &Path) -> Result<String> {
     for (panel, (x, y, th)) in panels.iter().zip([(10.0, 4.0, -10.0f64), (8.0, 6.5, 60.0)]) {
         let start = Pose::new(x, y, th.to_radians());
         let reference = RefPath::new(vec![Quintic { x_e: x, y_e: y }.segment(&goal, 0.05)]);
+        // The trackers as the simulator sets them up for this car (its actuators' data).
+        let mut sim = autopark::sim::SimOptions {
+            track: TrackOptions::feed_forward(),
+            max_time_s: 300.0,
+            max_replans: 0,
+            plant: *plant,
+            plant_seed: 0,
+            guard: false,
+        };
+        sim.set_plant(*plant);
+        let pursuit = TrackOptions {
+            actuator: sim.track.actuator,
+            ..TrackOptions::default()
+        };
         let mut c1 = TwoStageController::paper_unoptimised();
         let fuzzy = autopark::control::track_path(
             &mut c1,
             &car,
             start,
             &reference,
-            &TrackOptions::default(),
-            &mut autopark::control::Ideal::default(),
+            &pursuit,
+            &mut SimulatedCar::new(*plant, 0),
         )
         .map_err(|e| anyhow!("{e}"))?;
         let mut c2 = TwoStageController::paper_unoptimised();
@@ -479,8 +499,8 @@ fn fig22(path: &Path) -> Result<String> {
             &car,
             start,
             &reference,
-            &TrackOptions::feed_forward(),
-            &mut autopark::control::Ideal::default(),
+            &sim.track,
+            &mut SimulatedCar::new(*plant, 0),
         )
         .map_err(|e| anyhow!("{e}"))?;
         let _ = write!(
@@ -495,7 +515,14 @@ fn fig22(path: &Path) -> Result<String> {
         );
         let mut chart = ChartBuilder::on(panel)
             .caption(
-                format!("from ({x}, {y}, {th} deg) in reverse"),
+                format!(
+                    "from ({x}, {y}, {th} deg) in reverse, {} car",
+                    if plant == &PlantParams::ideal() {
+                        "ideal"
+                    } else {
+                        "realistic"
+                    }
+                ),
                 ("sans-serif", 18),
             )
             .margin(10)
