@@ -91,12 +91,13 @@ pub fn run(args: Args) -> Result<()> {
     let table = summarise_bench(&rows, &cfg.laws);
     print_table(&table, &cfg, wall.elapsed().as_secs_f64());
     write_csv(&args.out.join("track_bench.csv"), &table)?;
+    write_runs(&args.out.join("runs.csv"), &rows)?;
     let json = args.out.join("summary.json");
     std::fs::write(&json, serde_json::to_string_pretty(&table)?)
         .with_context(|| format!("writing {}", json.display()))?;
     draw(&args.out.join("tracking.png"), &sc, &cfg, &rows, &table)?;
     println!(
-        "wrote        {}/track_bench.csv, summary.json, tracking.png",
+        "wrote        {}/track_bench.csv, runs.csv, summary.json, tracking.png",
         args.out.display()
     );
     Ok(())
@@ -175,6 +176,42 @@ fn write_csv(path: &Path, table: &[LawSummary]) -> Result<()> {
             f(r.final_deg[0]),
             f(r.final_deg[1]),
             f(r.time_s_p50),
+        ])?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+/// One row per variation and law.
+fn write_runs(path: &Path, rows: &[BenchRun]) -> Result<()> {
+    let mut w =
+        csv::Writer::from_path(path).with_context(|| format!("writing {}", path.display()))?;
+    w.write_record([
+        "variation",
+        "law",
+        "planned",
+        "parked",
+        "touching_motions",
+        "lateral_p95_m",
+        "lateral_max_m",
+        "final_error_m",
+        "final_error_deg",
+        "time_s",
+    ])?;
+    for r in rows {
+        let p95 = autopark::sim::batch::percentile(&r.lateral_m, 95.0).unwrap_or(f64::NAN);
+        let max = r.lateral_m.iter().copied().fold(f64::NAN, f64::max);
+        w.write_record([
+            r.index.to_string(),
+            r.law.name().to_string(),
+            r.planned.to_string(),
+            r.parked.to_string(),
+            r.touching_motions.to_string(),
+            format!("{p95:.4}"),
+            format!("{max:.4}"),
+            format!("{:.4}", r.final_error.0),
+            format!("{:.3}", r.final_error.1),
+            format!("{:.2}", r.time_s),
         ])?;
     }
     w.flush()?;

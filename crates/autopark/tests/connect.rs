@@ -221,12 +221,15 @@ fn connections_end_only_at_entries_clear_in_the_world_as_it_stands() {
         assert_eq!(row.collisions, 0);
         assert_eq!(row.touching_motions, 0);
     }
-    // Run 9554 of the 10000-run batch: tracking into S2 stopped 0.232 m from the goal.
-    // The car now plans again from there (connect_S2 -> park_S2) and parks.
+    // Run 9554 of the 10000-run batch: tracking into S2 stopped 0.232 m from the goal,
+    // and the car planned again from there (connect_S2 -> park_S2) and parked. Since
+    // the start-slope join refuses a quintic that turns between its samples (session 4),
+    // the GA's first plan differs and the car parks at the first try.
     let row = run_one(&base, &cfg, 9554, &ctrl, &store, kernel.as_ref());
     assert_eq!(row.outcome, Outcome::Parked, "{}", row.reason);
     assert!(row.reason.is_empty());
-    assert_eq!((row.replans, row.collisions), (1, 0));
+    assert!(row.replans <= 1, "{} re-plans", row.replans);
+    assert_eq!(row.collisions, 0);
     assert!(row.final_error_m <= 0.1);
 }
 

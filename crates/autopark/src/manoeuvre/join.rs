@@ -104,6 +104,25 @@ pub fn join_from_any(from: Pose, to: Pose, kappa_max: f64) -> Result<Vec<Segment
         }
         samples.push((Pose::new(x, y(x), d.atan()).to_world(&to), kappa));
     }
+    // The heading change between neighbouring samples, read as a curvature: the check
+    // that does not depend on where the samples fall. With |x| far below the lateral
+    // shift, the quintic in x stands almost across the aisle; its curvature peaks
+    // between samples, so the samples pass the check above while the path turns by
+    // about 90 deg within a few centimetres. Batch variation 135 of paper-lot (reserve
+    // 0.2) had one: 1.5 m sideways within 0.1 mm along, driven into a parked car with
+    // the guard off.
+    let mut along = 0.0;
+    for w in samples.windows(2) {
+        let ds = (w[1].0.position() - w[0].0.position()).length().max(1e-9);
+        along += ds;
+        let k = crate::model::angle::wrap_pi(w[1].0.theta - w[0].0.theta).abs() / ds;
+        if k > kappa_max * 1.05 {
+            return Err(ConnectError::StartSlope {
+                at_m: along,
+                kappa: k,
+            });
+        }
+    }
     let gear = if xx > 0.0 {
         Gear::Reverse
     } else {
@@ -191,6 +210,23 @@ mod tests {
         assert_eq!(
             join(from, Pose::new(-5.0, 0.0, 0.0), k).unwrap()[0].gear,
             Gear::Reverse
+        );
+    }
+
+    #[test]
+    fn a_shift_with_no_room_along_the_aisle_is_refused() {
+        // Batch variation 135 (paper-lot, reserve 0.2): 1.49 m sideways, 0.1 mm along.
+        let to = Pose::new(15.0625, 5.715, 0.0);
+        let from = Pose::new(1e-4, -1.49, 0.068).to_world(&to);
+        let r = join_from_any(
+            from,
+            to,
+            crate::model::vehicle::Vehicle::camry().kappa_max() * 0.8,
+        );
+        assert!(
+            matches!(r, Err(ConnectError::StartSlope { .. })),
+            "{:?}",
+            r.map(|s| s[0].points.len())
         );
     }
 
