@@ -118,18 +118,30 @@ if [ "${ALL:-}" != 1 ]; then
 fi
 
 echo
-echo "The real car (guard off, reserve 0.2):"
-real=(--random-start --random-occupancy 0.5 --events-rate 0.3 --no-guard --curvature-reserve 0.2)
+echo "The real car (guard off):"
+lot="$here/scenarios/paper-lot-real-car.toml"
+real=(--random-start --random-occupancy 0.5 --events-rate 0.3 --no-guard)
 for p in realistic harsh; do
-  echo "  $ autopark batch scenarios/paper-lot.toml --runs 1000 ${real[*]} --plant $p"
-  "$bin" batch "$here/scenarios/paper-lot.toml" --runs 1000 "${real[@]}" --plant "$p" \
+  echo "  $ autopark batch scenarios/paper-lot-real-car.toml --runs 1000 ${real[*]} --plant $p"
+  "$bin" batch "$lot" --runs 1000 "${real[@]}" --plant "$p" \
     --out "$out/real-$p" 2>/dev/null | grep -E '^(parked|collisions|guard)' | sed 's/^/  /'
 done
 for law in fuzzy-ff rear-wheel ff pure-pursuit stanley fuzzy; do
-  echo "  $ autopark batch scenarios/paper-lot.toml --runs 200 ${real[*]} --law $law"
-  "$bin" batch "$here/scenarios/paper-lot.toml" --runs 200 "${real[@]}" --law "$law" \
+  echo "  $ autopark batch scenarios/paper-lot-real-car.toml --runs 200 ${real[*]} --law $law"
+  "$bin" batch "$lot" --runs 200 "${real[@]}" --law "$law" \
     --out "$out/law-$law" 2>/dev/null | grep -E '^(parked|collisions|final)' | sed 's/^/  /'
 done
+for p in realistic harsh ideal; do
+  echo "  $ autopark track-bench scenarios/paper-lot-real-car.toml --plant $p --runs 200 --random-occupancy 0.5"
+  "$bin" track-bench "$lot" --plant "$p" --runs 200 --random-occupancy 0.5 \
+    --out "$out/track-bench-$p" 2>/dev/null | sed 's/^/  /'
+done
+echo "  $ autopark track-bench scenarios/paper-lot-real-car.toml --runs 200 --random-occupancy 0.5 --controller controllers/paper-unoptimised.fll --controllers fuzzy-ff"
+"$bin" track-bench "$lot" --runs 200 --random-occupancy 0.5 --controllers fuzzy-ff \
+  --controller "$here/controllers/paper-unoptimised.fll" --out "$out/track-bench-untuned" 2>/dev/null | sed 's/^/  /'
+echo "  $ autopark tune scenarios/paper-lot-real-car.toml --plant realistic --population 20 --generations 20 --variations 16 --controller controllers/paper-unoptimised.fll"
+"$bin" tune "$lot" --plant realistic --population 20 --generations 20 --variations 16 \
+  --controller "$here/controllers/paper-unoptimised.fll" --out "$out/tune-realistic" | sed 's/^/  /'
 
 echo
 echo "Reliability:"

@@ -38,6 +38,9 @@ pub struct Args {
     /// Share of the largest curvature the planner leaves to the controller.
     #[arg(long)]
     curvature_reserve: Option<f64>,
+    /// Fuzzy controller FLL file (default: the scenario's, else the shipped one).
+    #[arg(long)]
+    controller: Option<PathBuf>,
     /// Output directory.
     #[arg(long, default_value = "out/track-bench")]
     out: PathBuf,
@@ -83,7 +86,7 @@ pub fn run(args: Args) -> Result<()> {
         random_occupancy: args.random_occupancy,
     };
     cfg.validate().map_err(|e| anyhow::anyhow!("{e}"))?;
-    let ctrl = crate::files::controller(None, Some(&sc))?;
+    let ctrl = crate::files::controller(args.controller.as_deref(), Some(&sc))?;
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating {}", args.out.display()))?;
     let wall = std::time::Instant::now();

@@ -43,6 +43,18 @@ pub struct Args {
     /// trajectories.png, membership.png, responses.png.
     #[arg(long, default_value = "out/tune")]
     out: PathBuf,
+    /// Tune on this car instead (`ideal`, `realistic`, `harsh`): the objective is
+    /// tracking on the scenario's lot (required) over seeded variations, with the
+    /// simulator's law (fuzzy + feed-forward), judged also on as many variations it was
+    /// not tuned on.
+    #[arg(long)]
+    plant: Option<String>,
+    /// With --plant: variations tuned on (0..N), and held out (N..2N).
+    #[arg(long, default_value_t = 8)]
+    variations: u64,
+    /// With --plant: the planner's curvature reserve (the scenario's by default).
+    #[arg(long)]
+    curvature_reserve: Option<f64>,
 }
 
 /// Most closed-loop runs one tuning may ask for (population x generations): about three
@@ -63,6 +75,9 @@ pub fn run(args: Args) -> Result<()> {
         MAX_TUNING_EVALUATIONS,
         "closed-loop runs",
     )?;
+    if args.plant.is_some() {
+        return on_plant(&args);
+    }
     let g = &args.goal;
     let paper = (g.start.is_none() && g.goal.is_none()).then(paper_case);
     let setup = setup(g.scenario.as_deref(), g.start, g.goal, g.reverse, paper)?;
@@ -274,5 +289,110 @@ fn draw_membership(file: &Path, before: &Engine, after: &Engine) -> Result<()> {
         }
     }
     root.present().map_err(pe)?;
+    Ok(())
+}
+
+/// `autopark tune --plant NAME SCENARIO`: the membership functions tuned for tracking
+/// on that car, over seeded variations of the lot; before and after on the variations
+/// tuned on and on as many held out.
+fn on_plant(args: &Args) -> Result<()> {
+    use autopark::sim::track_bench::{BenchConfig, TrackingObjective};
+    let Some(path) = args.goal.scenario.as_deref() else {
+        anyhow::bail!("`tune --plant` needs a scenario: the lot whose variations it tracks");
+    };
+    if !(1..=1000).contains(&args.variations) {
+        anyhow::bail!(
+            "argument `--variations` = {}: must lie in 1..=1000",
+            args.variations
+        );
+    }
+    crate::common::check_ga_size(
+        args.population,
+        args.generations,
+        args.time_limit_s,
+        MAX_TUNING_EVALUATIONS / args.variations as usize,
+        "closed-loop runs (each evaluation drives every variation)",
+    )?;
+    let mut sc =
+        crate::files::scenario(path).with_context(|| format!("loading {}", path.display()))?;
+    crate::common::PlantArgs {
+        plant: args.plant.clone(),
+        no_guard: true,
+        curvature_reserve: args.curvature_reserve,
+    }
+    .apply(&mut sc)?;
+    let base = crate::files::controller(args.goal.controller.as_deref(), Some(&sc))?;
+    let cfg = BenchConfig {
+        runs: (2 * args.variations) as usize,
+        seed: args.seed,
+        plant: sc.plant,
+        laws: vec![autopark::control::SteeringLaw::FuzzyFf],
+        random_start: true,
+        random_occupancy: Some(0.5),
+    };
+    let t0 = std::time::Instant::now();
+    let train = TrackingObjective::new(&sc, &cfg, 0, args.variations);
+    let held = TrackingObjective::new(&sc, &cfg, args.variations, args.variations);
+    if train.is_empty() || held.is_empty() {
+        anyhow::bail!("no variation of {} could be planned", path.display());
+    }
+    let mut opts = TuningOptions::default();
+    opts.ga.population = args.population;
+    opts.ga.generations = args.generations;
+    opts.ga.seed = args.seed;
+    opts.ga.time_limit_s = args.time_limit_s;
+    let cost = |c: &autopark::control::TwoStageController| train.cost(c);
+    let outcome =
+        autopark::control::tuning::tune_by(&base, &cost, &opts).context("tuning on the plant")?;
+    let held_before = held.cost(&base).context("held-out variations")?;
+    let held_after = held
+        .cost(&outcome.controller)
+        .context("held-out variations")?;
+    let parked =
+        |o: &autopark::control::tuning::Objective| o.cases.iter().filter(|c| c.reached).count();
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))?;
+    let fll = args.out.join("controller.fll");
+    std::fs::write(&fll, outcome.controller.to_fll())
+        .with_context(|| format!("writing {}", fll.display()))?;
+    let csv_path = args.out.join("tuning.csv");
+    let mut w = csv::Writer::from_path(&csv_path)
+        .with_context(|| format!("writing {}", csv_path.display()))?;
+    w.write_record(["generation", "best", "mean", "worst", "best_e"])?;
+    for h in &outcome.history {
+        w.write_record([
+            h.generation.to_string(),
+            format!("{:.6}", h.best),
+            format!("{:.6}", h.mean),
+            format!("{:.6}", h.worst),
+            format!("{:.6}", h.best_raw.e),
+        ])?;
+    }
+    w.flush()?;
+    println!(
+        "plant         {} ({} variations tuned on, {} held out; seed {})",
+        args.plant.as_deref().unwrap_or_default(),
+        train.len(),
+        held.len(),
+        args.seed
+    );
+    println!(
+        "tuned on      E {:.4} -> {:.4}, parked {} -> {} of {}",
+        outcome.before.e,
+        outcome.after.e,
+        parked(&outcome.before),
+        parked(&outcome.after),
+        train.len()
+    );
+    println!(
+        "held out      E {:.4} -> {:.4}, parked {} -> {} of {}",
+        held_before.e,
+        held_after.e,
+        parked(&held_before),
+        parked(&held_after),
+        held.len()
+    );
+    println!("time          {:.1} s", t0.elapsed().as_secs_f64());
+    println!("wrote         {}, {}", fll.display(), csv_path.display());
     Ok(())
 }

@@ -20,7 +20,7 @@ pub use rules::{
     DISTANCE_RANGE_M, DISTANCE_TERMS, PHI_RANGE_DEG, TABLE1, TABLE2,
 };
 pub use steering_law::{SteeringLaw, BENCH_LAWS};
-pub use tracker::{track_path, SegmentRun, TrackOptions, TrackRun};
+pub use tracker::{track_path, track_path_near_obstacles, SegmentRun, TrackOptions, TrackRun};
 pub use two_stage::{
     control_inputs, ControlInputs, ControllerError, StageOutputs, Steering, TwoStageController,
 };

@@ -51,7 +51,14 @@ pub struct SpeedProfile {
 
 impl SpeedProfile {
     /// The profile of `seg` for a car cruising at `cruise_mps` with actuators `act`.
-    pub fn new(seg: &Segment, vehicle: &Vehicle, cruise_mps: f64, act: &ActuatorModel) -> Self {
+    /// `clearance_m`, when given, is the footprint's clearance at each sample of `seg`.
+    pub fn new(
+        seg: &Segment,
+        vehicle: &Vehicle,
+        cruise_mps: f64,
+        act: &ActuatorModel,
+        clearance_m: Option<&[f64]>,
+    ) -> Self {
         let Some(rate) = act.steer_rate_rad_s else {
             return SpeedProfile::default();
         };
@@ -100,6 +107,11 @@ impl SpeedProfile {
                 }
             }
         }
+        if let Some(c) = clearance_m {
+            for (v, &c) in v_max.iter_mut().zip(c) {
+                *v = v.min(clearance_speed(c, cruise_mps));
+            }
+        }
         // Braking into the slow places within the acceleration limit.
         if let Some(a) = act.accel_mps2 {
             let a = BRAKE_SHARE * a;
@@ -123,6 +135,21 @@ impl SpeedProfile {
             .unwrap_or(cruise_mps)
             .min(cruise_mps)
     }
+}
+
+/// Clearance below which the car slows down, metres: about four times the realistic
+/// car's p95 tracking error at cruise.
+pub const SLOW_WITHIN_M: f64 = 0.4;
+/// Share of the cruise speed kept however close the obstacles are.
+pub const SLOWEST_SHARE: f64 = 0.25;
+
+/// The speed allowed with the footprint `clearance_m` from the nearest obstacle:
+/// cruise from [`SLOW_WITHIN_M`] on, falling linearly to [`SLOWEST_SHARE`] of it at
+/// 0.1 m and below. A lagging car's deviation from the path grows with its speed, so it
+/// drives slowly where a deviation would touch.
+pub fn clearance_speed(clearance_m: f64, cruise_mps: f64) -> f64 {
+    let u = ((clearance_m - 0.1) / (SLOW_WITHIN_M - 0.1)).clamp(0.0, 1.0);
+    cruise_mps * (SLOWEST_SHARE + (1.0 - SLOWEST_SHARE) * u)
 }
 
 /// Speed from which a car braking at `BRAKE_SHARE` of `accel_mps2` stops within
@@ -173,7 +200,7 @@ mod tests {
             gear: Gear::Reverse,
             points: both,
         };
-        let prof = SpeedProfile::new(&seg, &car, 1.39, &act());
+        let prof = SpeedProfile::new(&seg, &car, 1.39, &act(), None);
         assert_eq!(prof.stops.len(), 2, "{:?}", prof.stops);
         assert!((prof.stops[0].phi_rad - car.phi_max_rad).abs() < 1e-6);
         assert!((prof.stops[1].s - 2.0).abs() < 1e-6);
@@ -181,9 +208,17 @@ mod tests {
         // Constant curvature between the stops: cruise.
         assert_eq!(prof.v_at(1.0, 1.39), 1.39);
         // Without a rate limit: no profile.
-        let ideal = SpeedProfile::new(&seg, &car, 1.39, &ActuatorModel::default());
+        let ideal = SpeedProfile::new(&seg, &car, 1.39, &ActuatorModel::default(), None);
         assert!(ideal.stops.is_empty());
         assert_eq!(ideal.v_at(1.0, 1.39), 1.39);
+    }
+
+    #[test]
+    fn clearance_speed_is_cruise_far_and_a_quarter_close() {
+        assert_eq!(clearance_speed(1.0, 1.4), 1.4);
+        assert_eq!(clearance_speed(SLOW_WITHIN_M, 1.4), 1.4);
+        assert!((clearance_speed(0.05, 1.4) - 0.35).abs() < 1e-12);
+        assert!((clearance_speed(0.25, 1.4) - 1.4 * (0.25 + 0.75 * 0.5)).abs() < 1e-12);
     }
 
     #[test]

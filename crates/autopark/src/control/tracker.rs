@@ -194,6 +194,22 @@ pub fn track_path(
     opts: &TrackOptions,
     plant: &mut dyn Plant,
 ) -> Result<TrackRun, ControllerError> {
+    track_path_near_obstacles(ctrl, vehicle, start, path, opts, plant, None)
+}
+
+/// [`track_path`] with the footprint's clearance from the obstacles at every sample of
+/// every segment of `path` (`clearance_m[k][i]`, metres): where it is small the speed
+/// profile slows the car (see [`super::speed_profile::clearance_speed`]), since a car
+/// with actuator lag deviates from the path in proportion to its speed.
+pub fn track_path_near_obstacles(
+    ctrl: &mut TwoStageController,
+    vehicle: &Vehicle,
+    start: Pose,
+    path: &Path,
+    opts: &TrackOptions,
+    plant: &mut dyn Plant,
+    clearance_m: Option<&[Vec<f64>]>,
+) -> Result<TrackRun, ControllerError> {
     let cruise = opts.drive.validate(vehicle)?;
     let ft = opts.final_tolerance;
     if !(ft.distance_m > 0.0 && ft.heading_rad > 0.0) {
@@ -220,8 +236,9 @@ pub fn track_path(
             continue;
         }
         let tol = if k + 1 == n { ft } else { opts.drive.tolerance };
+        let near = clearance_m.and_then(|c| c.get(k)).map(Vec::as_slice);
         runs.push(follow(
-            ctrl, vehicle, &mut pose, &mut t, seg, tol, cruise, opts, plant, &mut gain,
+            ctrl, vehicle, &mut pose, &mut t, seg, tol, cruise, opts, plant, &mut gain, near,
         )?);
         if cut(opts, t) {
             break;
@@ -257,7 +274,7 @@ pub fn track_path(
         let back = Segment::line(turn, d, final_gear, 0.05);
         for (seg, tol) in [(out, opts.drive.tolerance), (back, ft)] {
             let mut r = follow(
-                ctrl, vehicle, &mut pose, &mut t, &seg, tol, cruise, opts, plant, &mut gain,
+                ctrl, vehicle, &mut pose, &mut t, &seg, tol, cruise, opts, plant, &mut gain, None,
             )?;
             r.correction = true;
             runs.push(r);
@@ -294,11 +311,24 @@ fn follow(
     opts: &TrackOptions,
     plant: &mut dyn Plant,
     gain: &mut CurvatureGain,
+    clearance_m: Option<&[f64]>,
 ) -> Result<SegmentRun, ControllerError> {
     if opts.law == SteeringLaw::FuzzyPursuit {
         pursue_segment(ctrl, vehicle, pose, t, seg, tol, cruise, opts, plant)
     } else {
-        follow_segment(ctrl, vehicle, pose, t, seg, tol, cruise, opts, plant, gain)
+        follow_segment(
+            ctrl,
+            vehicle,
+            pose,
+            t,
+            seg,
+            tol,
+            cruise,
+            opts,
+            plant,
+            gain,
+            clearance_m,
+        )
     }
 }
 
@@ -456,6 +486,7 @@ fn follow_segment(
     opts: &TrackOptions,
     plant: &mut dyn Plant,
     gain: &mut CurvatureGain,
+    clearance_m: Option<&[f64]>,
 ) -> Result<SegmentRun, ControllerError> {
     let len = seg.length_m();
     let end = seg.end().unwrap_or(*pose);
@@ -464,7 +495,7 @@ fn follow_segment(
     let dt = opts.drive.dt_secs;
     let look = opts.look_ahead_m.min(len.max(0.5));
     let reference_at = |s: f64| -> Pose { seg.pose_along(s).unwrap_or(end) };
-    let profile = SpeedProfile::new(seg, vehicle, cruise, &act);
+    let profile = SpeedProfile::new(seg, vehicle, cruise, &act, clearance_m);
     let mut next_stop = 0usize;
     let mut j = 0usize;
     let mut steps = Vec::new();

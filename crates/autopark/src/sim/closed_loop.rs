@@ -3,7 +3,9 @@
 
 use crate::collision::{Margins, ValidityChecker};
 use crate::control::ActuatorModel;
-use crate::control::{track_path, StepRecord, TrackOptions, TrackRun, TwoStageController};
+use crate::control::{
+    track_path_near_obstacles, StepRecord, TrackOptions, TrackRun, TwoStageController,
+};
 use crate::io::run_record::{
     EventRecord, MarkingRecord, Outcome, PlanRecord, RunRecord, SimStep, SpaceRecord,
     VehicleRecord, WorldRecord,
@@ -102,6 +104,25 @@ pub fn simulate_with_caches(
     let mut run = ClosedLoop::new(scenario, source, opts);
     run.run(controller, &caches);
     run.record(wall.elapsed().as_secs_f64() * 1e3)
+}
+
+/// The footprint's clearance from the world at every sample of every segment of `path`
+/// (for the tracker's speed profile).
+pub(crate) fn clearance_along(
+    sc: &Scenario,
+    world: &World,
+    path: &crate::model::path::Path,
+) -> Vec<Vec<f64>> {
+    let checker = ValidityChecker::contact(&sc.vehicle, world);
+    path.segments
+        .iter()
+        .map(|s| {
+            s.points
+                .iter()
+                .map(|p| checker.slack(p.pose).distance_m)
+                .collect()
+        })
+        .collect()
 }
 
 /// What the car's motion from step `a` to step `b` touches (swept), if anything.
@@ -240,13 +261,15 @@ impl<'a> ClosedLoop<'a> {
     ) -> Result<TrackRun, crate::control::ControllerError> {
         let mut opts = self.opts.track;
         opts.cut_at_s = cut_at_s;
-        track_path(
+        let clearance = clearance_along(self.scenario, &self.lot.world(self.scenario), &plan.path);
+        track_path_near_obstacles(
             controller,
             &self.scenario.driven_vehicle(),
             self.pose,
             &plan.path,
             &opts,
             &mut self.car,
+            Some(&clearance),
         )
     }
 

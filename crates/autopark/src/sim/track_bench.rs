@@ -10,7 +10,9 @@
 //! of every run), final errors and the drive's simulated time.
 
 use crate::collision::{Margins, ValidityChecker};
-use crate::control::{track_path, SteeringLaw, TrackOptions, TrackRun, TwoStageController};
+use crate::control::{
+    track_path_near_obstacles, SteeringLaw, TrackOptions, TrackRun, TwoStageController,
+};
 use crate::kernel::routes::KernelRoutes;
 use crate::kernel::Kernel;
 use crate::model::lot_state::LotState;
@@ -156,16 +158,18 @@ fn drive_one(
     let track_opts: TrackOptions = opts.track;
     let mut car = SimulatedCar::new(cfg.plant, seed);
     let mut ctrl = controller.clone();
-    let track = track_path(
+    let world = LotState::new(sc).world(sc);
+    let clearance = super::closed_loop::clearance_along(sc, &world, path);
+    let track = track_path_near_obstacles(
         &mut ctrl,
         &sc.driven_vehicle(),
         sc.start,
         path,
         &track_opts,
         &mut car,
+        Some(&clearance),
     )
     .ok()?;
-    let world = LotState::new(sc).world(sc);
     let guard = ValidityChecker::new(&sc.vehicle, &world, Margins::uniform(1e-3));
     let steps: Vec<_> = track.steps().collect();
     let touching = steps
@@ -305,4 +309,114 @@ pub fn summarise_bench(rows: &[BenchRun], laws: &[SteeringLaw]) -> Vec<LawSummar
             }
         })
         .collect()
+}
+
+/// A tuning objective on a car that is not Eq. 1: the variations are planned once, then
+/// every controller the GA proposes drives all of them (fuzzy + feed-forward, the
+/// simulator's law) on the same seeded cars. A variation costs `sum(lateral^2) dt`
+/// (m^2 s) over its driven steps; one that does not end within 0.1 m / 2 deg on the
+/// true pose adds `failure_penalty (1 + (d / 0.1 m)^2 + (psi / 2 deg)^2)`.
+pub struct TrackingObjective {
+    runs: Vec<(Scenario, u64, Path, Vec<Vec<f64>>)>,
+    plant: PlantParams,
+    /// Penalty scale for a variation that does not park.
+    pub failure_penalty: f64,
+}
+
+impl TrackingObjective {
+    /// Plans variations `first..first + count` of `base` as [`run_bench`] draws them.
+    pub fn new(base: &Scenario, cfg: &BenchConfig, first: u64, count: u64) -> Self {
+        let batch = BatchConfig {
+            runs: cfg.runs,
+            seed: cfg.seed,
+            random_start: cfg.random_start,
+            random_occupancy: cfg.random_occupancy,
+            ..BatchConfig::default()
+        };
+        let store = CacheStore::new(base, CacheStrategy::default());
+        let kernel = Kernel::new(base).ok();
+        let runs = (first..first + count)
+            .filter_map(|i| {
+                let v = variation(base, &batch, i, kernel.as_ref());
+                let sc = apply(base, &v, None);
+                let mut source = KernelRoutes::new(&sc).ok()?;
+                let lot = LotState::new(&sc);
+                let world = lot.world(&sc);
+                let mut ocfg = OptimiserConfig::from_scenario(&sc);
+                ocfg.seed = v.seed;
+                let plan = crate::planning::plan(
+                    &mut source,
+                    &sc,
+                    &world,
+                    &store.caches_for(&sc),
+                    sc.start,
+                    lot.occupancy(),
+                    &ocfg,
+                )
+                .1
+                .ok()?;
+                let clearance = super::closed_loop::clearance_along(&sc, &world, &plan.path);
+                Some((sc, v.seed, plan.path, clearance))
+            })
+            .collect();
+        TrackingObjective {
+            runs,
+            plant: cfg.plant,
+            failure_penalty: 10.0,
+        }
+    }
+
+    /// Variations with a plan.
+    pub fn len(&self) -> usize {
+        self.runs.len()
+    }
+
+    /// Whether no variation had a plan.
+    pub fn is_empty(&self) -> bool {
+        self.runs.is_empty()
+    }
+
+    /// The objective of `controller` (a case per variation, in order).
+    pub fn cost(
+        &self,
+        controller: &TwoStageController,
+    ) -> Result<crate::control::tuning::Objective, crate::control::tuning::TuningError> {
+        use crate::control::tuning::{CaseCost, Objective};
+        let mut cases = Vec::with_capacity(self.runs.len());
+        for (sc, seed, path, clearance) in &self.runs {
+            let mut opts = SimOptions::from_scenario(sc);
+            opts.set_plant(self.plant);
+            let mut car = SimulatedCar::new(self.plant, *seed);
+            let mut ctrl = controller.clone();
+            let track = track_path_near_obstacles(
+                &mut ctrl,
+                &sc.driven_vehicle(),
+                sc.start,
+                path,
+                &opts.track,
+                &mut car,
+                Some(clearance),
+            )?;
+            let dt = opts.track.drive.dt_secs;
+            let e_run: f64 = lateral(&track, path).iter().map(|d| d * d * dt).sum();
+            let (d, h) = (track.final_distance_m, track.final_heading_error_rad);
+            let penalty = if track.reached_true {
+                0.0
+            } else {
+                self.failure_penalty * (1.0 + (d / 0.1).powi(2) + (h / 2f64.to_radians()).powi(2))
+            };
+            cases.push(CaseCost {
+                e_run,
+                penalty,
+                reached: track.reached_true,
+                final_distance_m: d,
+                final_heading_error_rad: h,
+                steps: track.steps().count(),
+            });
+        }
+        Ok(Objective {
+            e: cases.iter().map(|c| c.e_run + c.penalty).sum(),
+            cases,
+        })
+    }
 }

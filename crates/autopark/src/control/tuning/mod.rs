@@ -264,9 +264,24 @@ pub fn tune(
     opts: &TuningOptions,
 ) -> Result<TuningOutcome, TuningError> {
     validate(cases, opts)?;
+    let cost = |ctrl: &TwoStageController| {
+        objective(ctrl, vehicle, cases, &opts.drive, opts.failure_penalty)
+    };
+    tune_by(base, &cost, opts)
+}
+
+/// [`tune`] with any objective over controllers (lower is better): how the simulator
+/// tunes against a car that is not Eq. 1 (`sim::track_bench::tracking_objective`).
+/// `opts.drive` and `opts.failure_penalty` are the objective's business, not read here.
+pub fn tune_by(
+    base: &TwoStageController,
+    cost: &(dyn Fn(&TwoStageController) -> Result<Objective, TuningError> + Sync),
+    opts: &TuningOptions,
+) -> Result<TuningOutcome, TuningError> {
+    opts.ga.validate()?;
     // Fail early, with the reason, if the base lacks a coded variable or term.
     engine_with(base, &paper_genome())?;
-    let before = objective(base, vehicle, cases, &opts.drive, opts.failure_penalty)?;
+    let before = cost(base)?;
 
     let bounds = gene_bounds()?;
     let sigma = bounds
@@ -285,8 +300,7 @@ pub fn tune(
             cases: Vec::new(),
         };
         match apply_genome(base, genome) {
-            Ok(ctrl) => objective(&ctrl, vehicle, cases, &opts.drive, opts.failure_penalty)
-                .unwrap_or(failed),
+            Ok(ctrl) => cost(&ctrl).unwrap_or(failed),
             Err(_) => failed,
         }
     };
