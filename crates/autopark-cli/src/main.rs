@@ -8,6 +8,7 @@ mod files;
 mod fuzzy_cmd;
 mod net;
 mod paper;
+mod paper_real_car;
 mod paths;
 mod plan;
 mod plot;

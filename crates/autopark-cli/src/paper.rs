@@ -8,15 +8,13 @@
 
 use crate::plot::{bounds, draw_lot, init_font, size_for};
 use anyhow::{anyhow, Context, Result};
-use autopark::control::{seek_goal, DriveOptions, TrackOptions, TwoStageController};
-use autopark::manoeuvre::quintic::Quintic;
+use autopark::control::{seek_goal, DriveOptions, TwoStageController};
 use autopark::manoeuvre::regions::{region_map, world_for_space, Grid, Manoeuvre};
-use autopark::model::path::{Gear, Path as RefPath};
+use autopark::model::path::Gear;
 use autopark::model::plant::PlantParams;
 use autopark::model::scenario::Scenario;
 use autopark::model::settings::Family;
 use autopark::model::vehicle::{Pose, Vehicle};
-use autopark::sim::car::SimulatedCar;
 use clap::Parser;
 use glam::DVec2;
 use plotters::prelude::*;
@@ -73,18 +71,18 @@ fn words(parts: &[&str]) -> Vec<String> {
     parts.iter().map(|s| s.to_string()).collect()
 }
 
-struct Entry {
-    paper: &'static str,
-    what: &'static str,
-    command: String,
-    images: Vec<String>,
-    links: Vec<String>,
-    numbers: String,
+pub(crate) struct Entry {
+    pub(crate) paper: &'static str,
+    pub(crate) what: &'static str,
+    pub(crate) command: String,
+    pub(crate) images: Vec<String>,
+    pub(crate) links: Vec<String>,
+    pub(crate) numbers: String,
 }
 
 /// The output folder and the scenario copies every experiment reads.
-struct Paper {
-    out: PathBuf,
+pub(crate) struct Paper {
+    pub(crate) out: PathBuf,
     sc_dir: PathBuf,
 }
 
@@ -117,6 +115,7 @@ pub fn run(args: Args) -> Result<()> {
         fig06_regions(&p)?,
         fig09_nets(&p)?,
         fig19_tuning(&p, args.tune_generations)?,
+        crate::paper_real_car::fig19_realistic(&p)?,
         fig22_tracking(&p)?,
         fig23_both_sides(&p)?,
         fig25_plans(&p)?,
@@ -303,9 +302,10 @@ fn fig19_tuning(p: &Paper, tune_generations: usize) -> Result<Entry> {
 fn fig22_tracking(p: &Paper) -> Result<Entry> {
     println!("[5/8] Fig. 22: reverse tracking of the quintic");
     let ideal = PlantParams::ideal();
-    let nums22 = fig22(&p.out.join("fig22-tracking.png"), &ideal)?;
+    let nums22 = crate::paper_real_car::fig22(&p.out.join("fig22-tracking.png"), &ideal)?;
     let real = PlantParams::realistic();
-    let nums_real = fig22(&p.out.join("fig22-tracking-realistic.png"), &real)?;
+    let nums_real =
+        crate::paper_real_car::fig22(&p.out.join("fig22-tracking-realistic.png"), &real)?;
     Ok(Entry {
         paper: "Fig. 22",
         what: "parallel parking from (10, 4, -10 deg) and (8, 6.5, 60 deg) to (0, 0, 0): tracked vs reference, on the ideal car (left image) and on the realistic car (right image: rate-limited, lagging steering, weaker steering, longer wheelbase, noisy biased localisation; seed 0)",
@@ -453,126 +453,6 @@ fn index_page(entries: &[Entry]) -> String {
     }
     h.push_str("</body></html>");
     h
-}
-
-/// Fig. 22: the Eq. 6 quintic from two starts to (0, 0, 0), tracked in reverse by the
-/// paper's fuzzy tracker (with its end corrections) and by our feed-forward tracker, on
-/// the car `plant` (noise seed 0; each tracker on its own copy of the car).
-fn fig22(path: &Path, plant: &PlantParams) -> Result<String> {
-    init_font();
-    let car = Vehicle::camry();
-    let goal = Pose::new(0.0, 0.0, 0.0);
-    let root = BitMapBackend::new(path, (1200, 460)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| anyhow!("{e}"))?;
-    let panels = root.split_evenly((1, 2));
-    let mut nums = String::new();
-    for (panel, (x, y, th)) in panels.iter().zip([(10.0, 4.0, -10.0f64), (8.0, 6.5, 60.0)]) {
-        let start = Pose::new(x, y, th.to_radians());
-        let reference = RefPath::new(vec![Quintic { x_e: x, y_e: y }.segment(&goal, 0.05)]);
-        // The trackers as the simulator sets them up for this car (its actuators' data).
-        let mut sim = autopark::sim::SimOptions {
-            track: TrackOptions::feed_forward(),
-            max_time_s: 300.0,
-            max_replans: 0,
-            plant: *plant,
-            plant_seed: 0,
-            guard: false,
-        };
-        sim.set_plant(*plant);
-        let pursuit = TrackOptions {
-            actuator: sim.track.actuator,
-            ..TrackOptions::default()
-        };
-        let mut c1 = TwoStageController::paper_unoptimised();
-        let fuzzy = autopark::control::track_path(
-            &mut c1,
-            &car,
-            start,
-            &reference,
-            &pursuit,
-            &mut SimulatedCar::new(*plant, 0),
-        )
-        .map_err(|e| anyhow!("{e}"))?;
-        let mut c2 = TwoStageController::paper_unoptimised();
-        let ff = autopark::control::track_path(
-            &mut c2,
-            &car,
-            start,
-            &reference,
-            &sim.track,
-            &mut SimulatedCar::new(*plant, 0),
-        )
-        .map_err(|e| anyhow!("{e}"))?;
-        let _ = write!(
-            nums,
-            "from ({x}, {y}, {th} deg): fuzzy tracker final {:.3} m / {:.2} deg after {} correction(s), max deviation {:.3} m; feed-forward + fuzzy final {:.3} m / {:.2} deg; ",
-            fuzzy.final_distance_m,
-            fuzzy.final_heading_error_rad.to_degrees(),
-            fuzzy.corrections,
-            fuzzy.max_deviation_m,
-            ff.final_distance_m,
-            ff.final_heading_error_rad.to_degrees()
-        );
-        let mut chart = ChartBuilder::on(panel)
-            .caption(
-                format!(
-                    "from ({x}, {y}, {th} deg) in reverse, {} car",
-                    if plant == &PlantParams::ideal() {
-                        "ideal"
-                    } else {
-                        "realistic"
-                    }
-                ),
-                ("sans-serif", 18),
-            )
-            .margin(10)
-            .x_label_area_size(30)
-            .y_label_area_size(40)
-            .build_cartesian_2d(-6.0f64..13.0, -1.5f64..8.5)
-            .map_err(|e| anyhow!("{e}"))?;
-        chart
-            .configure_mesh()
-            .x_desc("x [m]")
-            .y_desc("y [m]")
-            .draw()
-            .map_err(|e| anyhow!("{e}"))?;
-        let refpts: Vec<(f64, f64)> = reference.poses().map(|p| (p.x, p.y)).collect();
-        chart
-            .draw_series(LineSeries::new(refpts, BLACK.stroke_width(2)))
-            .map_err(|e| anyhow!("{e}"))?
-            .label("reference (Eq. 6)")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
-        let f: Vec<(f64, f64)> = fuzzy.steps().map(|s| (s.pose.x, s.pose.y)).collect();
-        chart
-            .draw_series(LineSeries::new(f, RED.stroke_width(2)))
-            .map_err(|e| anyhow!("{e}"))?
-            .label("fuzzy tracker (with end corrections)")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED.stroke_width(2)));
-        let g: Vec<(f64, f64)> = ff.steps().map(|s| (s.pose.x, s.pose.y)).collect();
-        chart
-            .draw_series(LineSeries::new(g, BLUE.stroke_width(2)))
-            .map_err(|e| anyhow!("{e}"))?
-            .label("feed-forward + fuzzy feedback")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE.stroke_width(2)));
-        for p in [start, goal] {
-            let c: Vec<(f64, f64)> = car.corners(p).iter().map(|v| (v.x, v.y)).collect();
-            chart
-                .draw_series(std::iter::once(Polygon::new(
-                    c,
-                    RGBColor(120, 120, 120).mix(0.3).filled(),
-                )))
-                .map_err(|e| anyhow!("{e}"))?;
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()
-            .map_err(|e| anyhow!("{e}"))?;
-    }
-    root.present().map_err(|e| anyhow!("{e}"))?;
-    Ok(nums)
 }
 
 /// Figs. 23-24: the manoeuvre from P5 (region 1) of a space on the car's right and of one

@@ -1,8 +1,8 @@
 //! The car at standstill: stopping (a car with a speed lag rolls on), steering in place
 //! to a stop's wheel angle, and reading the localisation before deciding it has parked.
 
-use super::goal_seek::StepRecord;
 use super::plant::{Command, Plant};
+use super::step_record::StepRecord;
 use crate::model::path::Gear;
 use crate::model::vehicle::{Pose, Vehicle};
 

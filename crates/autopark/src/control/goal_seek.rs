@@ -1,10 +1,12 @@
 //! Closed-loop goal seeking on the kinematic model (Eq. 1), and Eq. 17's E.
 
 use super::{ControllerError, TwoStageController};
-use crate::model::angle::{heading_error, wrap_pi};
+use crate::model::angle::heading_error;
 use crate::model::path::Gear;
 use crate::model::vehicle::{Pose, Vehicle};
 use serde::{Deserialize, Serialize};
+
+pub use super::step_record::StepRecord;
 
 /// The "permissible range" that ends a manoeuvre.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -128,29 +130,6 @@ impl DriveOptions {
     }
 }
 
-/// One control step: the state at time `t` and the commands applied from `t`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct StepRecord {
-    /// Time, seconds from the start of the run.
-    pub t: f64,
-    /// Rear-axle pose at `t`.
-    pub pose: Pose,
-    /// Steering applied, radians.
-    pub phi_rad: f64,
-    /// Speed applied, m/s (negative in reverse; 0 in the final record).
-    pub v_mps: f64,
-    /// Gear.
-    pub gear: Gear,
-    /// Distance to the (steering) goal, metres.
-    pub d_e_m: f64,
-    /// u1, radians (of the virtual car in reverse).
-    pub u1_rad: f64,
-    /// u2, radians (of the virtual car in reverse).
-    pub u2_rad: f64,
-    /// Stage-1 output theta_e, radians.
-    pub theta_e_rad: f64,
-}
-
 /// The outcome of a closed-loop run to one goal.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Run {
@@ -222,6 +201,29 @@ pub fn seek_goal(
     gear: Gear,
     opts: &DriveOptions,
 ) -> Result<Run, ControllerError> {
+    seek_goal_on(
+        ctrl,
+        vehicle,
+        start,
+        goal,
+        gear,
+        opts,
+        &mut super::plant::Ideal::default(),
+    )
+}
+
+/// [`seek_goal`] on the car `plant`: the controller steers and decides on what the car
+/// measures; the car moves as `plant` does and is brought to rest at the end (a car
+/// with a speed lag rolls on). Records and errors are the true pose's.
+pub fn seek_goal_on(
+    ctrl: &mut TwoStageController,
+    vehicle: &Vehicle,
+    start: Pose,
+    goal: Pose,
+    gear: Gear,
+    opts: &DriveOptions,
+    plant: &mut dyn super::plant::Plant,
+) -> Result<Run, ControllerError> {
     let cruise = opts.validate(vehicle)?;
     if !start.is_finite() || !goal.is_finite() {
         return Err(ControllerError::Invalid {
@@ -234,33 +236,60 @@ pub fn seek_goal(
     let mut steps = Vec::new();
     let mut t = 0.0;
     let mut reached = false;
+    let mut phi_cmd = 0.0;
     for _ in 0..opts.max_steps {
-        let d = (goal.position() - pose.position()).length();
-        let herr = heading_error(pose.theta, goal.theta);
-        let along = gear.sign() * pose.to_local(&goal).x;
+        let seen = plant.measure(pose).pose;
+        let d = (goal.position() - seen.position()).length();
+        let herr = heading_error(seen.theta, goal.theta);
+        let along = gear.sign() * seen.to_local(&goal).x;
         if opts.tolerance.contains(d, herr)
             && (along >= 0.0 || d <= 0.25 * opts.tolerance.distance_m)
         {
             reached = true;
             break;
         }
-        let s = ctrl.steer(pose, goal, gear)?;
-        let phi = s.phi_rad.clamp(-vehicle.phi_max_rad, vehicle.phi_max_rad);
+        let s = ctrl.steer(seen, goal, gear)?;
+        phi_cmd = s.phi_rad;
         let v = gear.sign() * opts.speed_at(cruise, d);
+        let cmd = super::plant::Command {
+            phi_rad: phi_cmd,
+            v_mps: v,
+        };
+        let applied = plant.step(pose, cmd, opts.dt_secs, vehicle);
         steps.push(StepRecord {
             t,
             pose,
-            phi_rad: phi,
-            v_mps: v,
+            phi_rad: applied.phi_rad,
+            v_mps: applied.v_mps,
             gear,
             d_e_m: s.inputs.d_e,
             u1_rad: s.inputs.u1,
             u2_rad: s.inputs.u2,
             theta_e_rad: s.theta_e_rad,
         });
-        let next = vehicle.step_exact(pose, v, phi, opts.dt_secs);
-        pose = Pose::new(next.x, next.y, wrap_pi(next.theta));
+        pose = applied.pose;
         t += opts.dt_secs;
+    }
+    let hold = super::plant::Command {
+        phi_rad: phi_cmd,
+        v_mps: 0.0,
+    };
+    let driven = steps.len();
+    super::at_rest::rest(
+        vehicle,
+        gear,
+        &mut pose,
+        &mut t,
+        &mut steps,
+        hold,
+        false,
+        opts.dt_secs,
+        plant,
+    );
+    // The roll-out after the stop command: its distance to the goal (the controller no
+    // longer steers, so u1 and u2 stay 0).
+    for st in steps.iter_mut().skip(driven) {
+        st.d_e_m = (goal.position() - st.pose.position()).length();
     }
     let s = ctrl.steer(pose, goal, gear)?;
     steps.push(StepRecord {

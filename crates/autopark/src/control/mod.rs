@@ -9,11 +9,14 @@ pub mod plant;
 pub mod rules;
 pub mod speed_profile;
 pub mod steering_law;
+pub mod step_record;
 pub mod tracker;
 pub mod tuning;
 pub mod two_stage;
 
-pub use goal_seek::{objective_e, seek_goal, DriveOptions, Run, StepRecord, Tolerance};
+pub use goal_seek::{
+    objective_e, seek_goal, seek_goal_on, DriveOptions, Run, StepRecord, Tolerance,
+};
 pub use plant::{ActuatorModel, Applied, Command, Ideal, Measurement, Plant};
 pub use rules::{
     combined_engine, distance_terms, rule_texts, seven_terms, ANGLE_RANGE_DEG, ANGLE_TERMS,
