@@ -85,6 +85,12 @@ fn demo_report_opens_in_headless_chromium_and_draws_the_car() {
         "car not drawn: {status_div}"
     );
     assert!(status_div.contains("drew car at t ="), "{status_div}");
+    // The summary shows the safety guard's stops (incidents, not safety), rendered: the
+    // script's own text has the label but not a count after it.
+    assert!(
+        dom.contains("<td>guard stops</td>") && dom.contains("(motions that touched: 0)"),
+        "no rendered guard-stop row in the summary"
+    );
 
     let shot = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../target/report-e2e.png");
     let ok = Command::new(&browser)
