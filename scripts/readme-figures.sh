@@ -71,14 +71,14 @@ PY
 
 for sc in movie1-no-obstacle movie2-space-occupied-at-start movie3-space-taken-while-driving \
           mixed-lot mixed-movie3-bay-taken forward-bays paper-single-space; do
-  "$bin" run "$here/scenarios/$sc.toml" --out "$out/$sc" > /dev/null
+  "$bin" run "$here/scenarios/$sc.toml" --plant ideal --out "$out/$sc" > /dev/null
   show "$sc" "$(summary "$out/$sc/run.json")" "autopark run scenarios/$sc.toml"
 done
 
 # forward-bays with its target taken while driving.
 f="$out/forward-bays-taken.toml"
 { cat "$here/scenarios/forward-bays.toml"; printf '\n[[events]]\nat_s = 4.0\noccupy = "G1"\n'; } > "$f"
-"$bin" run "$f" --out "$out/forward-bays-taken" > /dev/null
+"$bin" run "$f" --plant ideal --out "$out/forward-bays-taken" > /dev/null
 show "forward-bays, G1 taken at 4 s" "$(summary "$out/forward-bays-taken/run.json")" "autopark run (forward-bays.toml + [[events]] at_s = 4.0, occupy = \"G1\")"
 
 # Starts the paper's pieces cannot leave (the kernel's connect_k).
@@ -93,13 +93,13 @@ text = re.sub(r'\[start\]\nx = [^\n]*\ny = [^\n]*\ntheta_deg = [^\n]*',
               f'[start]\nx = {x}\ny = {y}\ntheta_deg = {th}', text)
 open(sys.argv[2], 'w').write(text)
 PY
-  "$bin" run "$f" --out "$out/start-$1-$2" > /dev/null
+  "$bin" run "$f" --plant ideal --out "$out/start-$1-$2" > /dev/null
   show "paper-lot from ($1, $2, $3 deg)" "$(summary "$out/start-$1-$2/run.json")" "autopark run (paper-lot.toml, [start] x = $1, y = $2, theta_deg = $3)"
 done
 
 for c in 1 2 3; do
-  o=$("$bin" tpcap "$tpcap_dir/Case$c.csv" --out "$out/tpcap$c")
-  show "TPCAP case $c" "$(summary "$out/tpcap$c/run.json"); $(echo "$o" | grep '^plan' | sed 's/  */ /g; s/, [0-9.]* ms//')" "autopark tpcap Case$c.csv"
+  o=$("$bin" tpcap "$tpcap_dir/Case$c.csv" --plant ideal --out "$out/tpcap$c")
+  show "TPCAP case $c" "$(summary "$out/tpcap$c/run.json"); $(echo "$o" | grep '^plan' | sed 's/  */ /g; s/, [0-9.]* ms//')" "autopark tpcap Case$c.csv --plant ideal"
 done
 
 echo

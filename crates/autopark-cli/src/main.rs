@@ -16,6 +16,7 @@ mod regions;
 mod report;
 mod run;
 mod tpcap;
+mod tpcap_score;
 mod track_bench;
 mod tune;
 
@@ -58,6 +59,8 @@ enum Command {
     Batch(batch::Args),
     /// Solve a TPCAP benchmark case with hybrid A*; write run.json, trajectory.csv, solution.csv.
     Tpcap(tpcap::Args),
+    /// Score a TPCAP solution as the competition does; write score.json.
+    TpcapScore(tpcap_score::Args),
     /// Compare steering laws on the same plans and cars; write track_bench.csv, summary.json, tracking.png.
     TrackBench(track_bench::Args),
 }
@@ -88,6 +91,7 @@ fn main() {
         Command::Tpcap(a) => tpcap::run(a),
         Command::Batch(a) => batch::run(a),
         Command::TrackBench(a) => track_bench::run(a),
+        Command::TpcapScore(a) => tpcap_score::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

@@ -53,7 +53,7 @@ pub fn run(a: Args) -> Result<()> {
     let mut ctrl = TwoStageController::paper_unoptimised();
     let solved = solve(&case, &car, &mut ctrl, &opts)
         .with_context(|| format!("solving {}", a.case.display()))?;
-    write_outputs(&solved, &a.out)?;
+    write_outputs(&solved, &case, &a.out)?;
     print_summary(&solved, &a.out);
     // A run that did not park is a failure for scripts, after its files are written.
     if solved.record.outcome != Outcome::Parked {
@@ -62,7 +62,7 @@ pub fn run(a: Args) -> Result<()> {
     Ok(())
 }
 
-fn write_outputs(s: &Solved, out: &Path) -> Result<()> {
+fn write_outputs(s: &Solved, case: &autopark::io::tpcap_csv::TpcapCase, out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let json = out.join("run.json");
     std::fs::write(&json, serde_json::to_string_pretty(&s.record)?)
@@ -96,6 +96,12 @@ fn write_outputs(s: &Solved, out: &Path) -> Result<()> {
     }
     f.flush()
         .with_context(|| format!("writing {}", sol.display()))?;
+    // The submission scored as TPCAP scores it (the rows as written, read back).
+    let text = crate::files::read_text(&sol, "solution")?;
+    let rows = autopark::io::tpcap_solution::parse(&text, &sol.display().to_string())?;
+    let score =
+        autopark::sim::tpcap_score::score(case, &tpcap_vehicle(), &rows, &Default::default());
+    crate::tpcap_score::write(&score, out)?;
     Ok(())
 }
 

@@ -5,3 +5,4 @@ pub mod plant_table;
 pub mod run_record;
 pub mod scenario_toml;
 pub mod tpcap_csv;
+pub mod tpcap_solution;
