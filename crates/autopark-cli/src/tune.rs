@@ -118,25 +118,7 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
 
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("creating {}", args.out.display()))?;
-    let fll = args.out.join("controller.fll");
-    std::fs::write(&fll, outcome.controller.to_fll())
-        .with_context(|| format!("writing {}", fll.display()))?;
-    let csv_path = args.out.join("tuning.csv");
-    let mut w = csv::Writer::from_path(&csv_path)
-        .with_context(|| format!("writing {}", csv_path.display()))?;
-    w.write_record(["generation", "best", "mean", "worst", "best_e"])?;
-    for h in &outcome.history {
-        w.write_record([
-            h.generation.to_string(),
-            format!("{:.9e}", h.best),
-            format!("{:.9e}", h.mean),
-            format!("{:.9e}", h.worst),
-            format!("{:.6}", h.best_raw.e),
-        ])?;
-    }
-    w.flush()?;
+    write_tuning(&args.out, &outcome)?;
 
     let before = drive_run(&mut base.clone(), &setup)?;
     let after = drive_run(&mut outcome.controller.clone(), &setup)?;
@@ -350,25 +332,7 @@ fn on_plant(args: &Args) -> Result<()> {
         .context("held-out variations")?;
     let parked =
         |o: &autopark::control::tuning::Objective| o.cases.iter().filter(|c| c.reached).count();
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("creating {}", args.out.display()))?;
-    let fll = args.out.join("controller.fll");
-    std::fs::write(&fll, outcome.controller.to_fll())
-        .with_context(|| format!("writing {}", fll.display()))?;
-    let csv_path = args.out.join("tuning.csv");
-    let mut w = csv::Writer::from_path(&csv_path)
-        .with_context(|| format!("writing {}", csv_path.display()))?;
-    w.write_record(["generation", "best", "mean", "worst", "best_e"])?;
-    for h in &outcome.history {
-        w.write_record([
-            h.generation.to_string(),
-            format!("{:.6}", h.best),
-            format!("{:.6}", h.mean),
-            format!("{:.6}", h.worst),
-            format!("{:.6}", h.best_raw.e),
-        ])?;
-    }
-    w.flush()?;
+    let (fll, csv_path) = write_tuning(&args.out, &outcome)?;
     println!(
         "plant         {} ({} variations tuned on, {} held out; seed {})",
         args.plant.as_deref().unwrap_or_default(),
@@ -395,4 +359,31 @@ fn on_plant(args: &Args) -> Result<()> {
     println!("time          {:.1} s", t0.elapsed().as_secs_f64());
     println!("wrote         {}, {}", fll.display(), csv_path.display());
     Ok(())
+}
+
+/// Writes the tuned `controller.fll` and the GA's `tuning.csv` (per generation: best,
+/// mean and worst fitness 1/E, and the best E) into `out`; returns their paths.
+fn write_tuning(
+    out: &Path,
+    outcome: &autopark::control::tuning::TuningOutcome,
+) -> Result<(PathBuf, PathBuf)> {
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let fll = out.join("controller.fll");
+    std::fs::write(&fll, outcome.controller.to_fll())
+        .with_context(|| format!("writing {}", fll.display()))?;
+    let csv_path = out.join("tuning.csv");
+    let mut w = csv::Writer::from_path(&csv_path)
+        .with_context(|| format!("writing {}", csv_path.display()))?;
+    w.write_record(["generation", "best", "mean", "worst", "best_e"])?;
+    for h in &outcome.history {
+        w.write_record([
+            h.generation.to_string(),
+            format!("{:.9e}", h.best),
+            format!("{:.9e}", h.mean),
+            format!("{:.9e}", h.worst),
+            format!("{:.6}", h.best_raw.e),
+        ])?;
+    }
+    w.flush()?;
+    Ok((fll, csv_path))
 }

@@ -27,7 +27,7 @@ pub struct CurvatureGain {
     sxy: f64,
     sxx: f64,
     turn: f64,
-    last: Option<(f64, f64, f64)>,
+    last_theta: Option<f64>,
 }
 
 impl CurvatureGain {
@@ -42,7 +42,7 @@ impl CurvatureGain {
         v_mps: f64,
         dt_secs: f64,
     ) {
-        if let Some((theta0, _, _)) = self.last {
+        if let Some(theta0) = self.last_theta {
             // Eq. 1: d theta = v dt sin(phi) / l.
             let x = v_mps * dt_secs * phi_rad.sin() / vehicle.wheelbase;
             let y = wrap_pi(theta_rad - theta0);
@@ -52,7 +52,7 @@ impl CurvatureGain {
             self.sxx = keep * self.sxx + x * x;
             self.turn = keep * self.turn + x.abs();
         }
-        self.last = Some((theta_rad, phi_rad, v_mps));
+        self.last_theta = Some(theta_rad);
     }
 
     /// The estimate of the true over the believed curvature gain (1 until enough turning
@@ -67,7 +67,7 @@ impl CurvatureGain {
     /// Forgets the last measurement (the car stood still or a new run starts), keeping
     /// the sums.
     pub fn pause(&mut self) {
-        self.last = None;
+        self.last_theta = None;
     }
 }
 

@@ -144,42 +144,105 @@ fn lateral(track: &TrackRun, path: &Path) -> Vec<f64> {
         .collect()
 }
 
-fn drive_one(
-    sc: &Scenario,
-    path: &Path,
-    law: SteeringLaw,
-    cfg: &BenchConfig,
+/// One variation planned once: its scenario, seed, plan, world and the footprint's
+/// clearance along the plan (what the simulator hands the tracker).
+struct Planned {
+    sc: Scenario,
     seed: u64,
+    path: Path,
+    world: crate::model::world::World,
+    clearance: Vec<Vec<f64>>,
+}
+
+/// What drawing and planning variations share: the batch draw, the caches, the kernel.
+struct Variations {
+    batch: BatchConfig,
+    store: CacheStore,
+    kernel: Option<Kernel>,
+}
+
+impl Variations {
+    fn new(base: &Scenario, cfg: &BenchConfig) -> Self {
+        Variations {
+            batch: BatchConfig {
+                runs: cfg.runs,
+                seed: cfg.seed,
+                random_start: cfg.random_start,
+                random_occupancy: cfg.random_occupancy,
+                ..BatchConfig::default()
+            },
+            store: CacheStore::new(base, CacheStrategy::default()),
+            kernel: Kernel::new(base).ok(),
+        }
+    }
+
+    /// Variation `i` (drawn as a batch run is) and its plan, if it has one.
+    fn plan(&self, base: &Scenario, i: u64) -> Option<Planned> {
+        let v = variation(base, &self.batch, i, self.kernel.as_ref());
+        let sc = apply(base, &v, None);
+        let mut source = KernelRoutes::new(&sc).ok()?;
+        let lot = LotState::new(&sc);
+        let world = lot.world(&sc);
+        let mut ocfg = OptimiserConfig::from_scenario(&sc);
+        ocfg.seed = v.seed;
+        let plan = crate::planning::plan(
+            &mut source,
+            &sc,
+            &world,
+            &self.store.caches_for(&sc),
+            sc.start,
+            lot.occupancy(),
+            &ocfg,
+        )
+        .1
+        .ok()?;
+        let clearance = super::closed_loop::clearance_along(&sc, &world, &plan.path);
+        Some(Planned {
+            sc,
+            seed: v.seed,
+            path: plan.path,
+            world,
+            clearance,
+        })
+    }
+}
+
+/// Drives a planned variation with `law` on its own copy of the car `plant` (seeded by
+/// the variation), as the simulator sets the tracker up.
+fn drive(
+    p: &Planned,
+    law: SteeringLaw,
+    plant: PlantParams,
     controller: &TwoStageController,
-) -> Option<(TrackRun, usize)> {
-    let mut opts = SimOptions::from_scenario(sc);
-    opts.set_plant(cfg.plant);
+) -> Result<TrackRun, crate::control::ControllerError> {
+    let mut opts = SimOptions::from_scenario(&p.sc);
+    opts.set_plant(plant);
     opts.track.law = law;
     let track_opts: TrackOptions = opts.track;
-    let mut car = SimulatedCar::new(cfg.plant, seed);
+    let mut car = SimulatedCar::new(plant, p.seed);
     let mut ctrl = controller.clone();
-    let world = LotState::new(sc).world(sc);
-    let clearance = super::closed_loop::clearance_along(sc, &world, path);
-    let track = track_path_near_obstacles(
+    track_path_near_obstacles(
         &mut ctrl,
-        &sc.driven_vehicle(),
-        sc.start,
-        path,
+        &p.sc.driven_vehicle(),
+        p.sc.start,
+        &p.path,
         &track_opts,
         &mut car,
-        Some(&clearance),
+        Some(&p.clearance),
     )
-    .ok()?;
-    let guard = ValidityChecker::new(&sc.vehicle, &world, Margins::uniform(1e-3));
+}
+
+/// Driven motions of `track` whose swept footprint touches the variation's world.
+fn touching(p: &Planned, track: &TrackRun) -> usize {
+    let guard = ValidityChecker::new(&p.sc.vehicle, &p.world, Margins::uniform(1e-3));
     let steps: Vec<_> = track.steps().collect();
-    let touching = steps
+    steps
         .windows(2)
         .filter(|w| {
             let piece = Segment::from_samples(w[0].gear, [(w[0].pose, 0.0), (w[1].pose, 0.0)]);
             guard.check_segment(&piece, 0).is_err()
         })
-        .count();
-    Some((track, touching))
+        .count()
 }
 
 /// Runs the comparison in parallel over the variations; rows in (variation, law) order.
@@ -191,36 +254,11 @@ pub fn run_bench(
 ) -> Result<Vec<BenchRun>, BatchError> {
     use rayon::prelude::*;
     cfg.validate()?;
-    let batch = BatchConfig {
-        runs: cfg.runs,
-        seed: cfg.seed,
-        random_start: cfg.random_start,
-        random_occupancy: cfg.random_occupancy,
-        ..BatchConfig::default()
-    };
-    let store = CacheStore::new(base, CacheStrategy::default());
-    let kernel = Kernel::new(base).ok();
+    let vars = Variations::new(base, cfg);
     let rows = (0..cfg.runs as u64)
         .into_par_iter()
         .flat_map_iter(|i| {
-            let v = variation(base, &batch, i, kernel.as_ref());
-            let sc = apply(base, &v, None);
-            let plan = KernelRoutes::new(&sc).ok().and_then(|mut source| {
-                let lot = LotState::new(&sc);
-                let mut ocfg = OptimiserConfig::from_scenario(&sc);
-                ocfg.seed = v.seed;
-                crate::planning::plan(
-                    &mut source,
-                    &sc,
-                    &lot.world(&sc),
-                    &store.caches_for(&sc),
-                    sc.start,
-                    lot.occupancy(),
-                    &ocfg,
-                )
-                .1
-                .ok()
-            });
+            let plan = vars.plan(base, i);
             let rows: Vec<BenchRun> = cfg
                 .laws
                 .iter()
@@ -238,11 +276,11 @@ pub fn run_bench(
                         reference_xy: Vec::new(),
                     };
                     let Some(plan) = &plan else { return empty };
-                    match drive_one(&sc, &plan.path, law, cfg, v.seed, controller) {
-                        Some((track, touching)) => BenchRun {
+                    match drive(plan, law, cfg.plant, controller) {
+                        Ok(track) => BenchRun {
                             planned: true,
                             parked: track.reached_true,
-                            touching_motions: touching,
+                            touching_motions: touching(plan, &track),
                             lateral_m: lateral(&track, &plan.path),
                             final_error: (
                                 track.final_distance_m,
@@ -266,7 +304,7 @@ pub fn run_bench(
                             },
                             ..empty
                         },
-                        None => empty,
+                        Err(_) => empty,
                     }
                 })
                 .collect();
@@ -317,7 +355,7 @@ pub fn summarise_bench(rows: &[BenchRun], laws: &[SteeringLaw]) -> Vec<LawSummar
 /// (m^2 s) over its driven steps; one that does not end within 0.1 m / 2 deg on the
 /// true pose adds `failure_penalty (1 + (d / 0.1 m)^2 + (psi / 2 deg)^2)`.
 pub struct TrackingObjective {
-    runs: Vec<(Scenario, u64, Path, Vec<Vec<f64>>)>,
+    runs: Vec<Planned>,
     plant: PlantParams,
     /// Penalty scale for a variation that does not park.
     pub failure_penalty: f64,
@@ -326,38 +364,9 @@ pub struct TrackingObjective {
 impl TrackingObjective {
     /// Plans variations `first..first + count` of `base` as [`run_bench`] draws them.
     pub fn new(base: &Scenario, cfg: &BenchConfig, first: u64, count: u64) -> Self {
-        let batch = BatchConfig {
-            runs: cfg.runs,
-            seed: cfg.seed,
-            random_start: cfg.random_start,
-            random_occupancy: cfg.random_occupancy,
-            ..BatchConfig::default()
-        };
-        let store = CacheStore::new(base, CacheStrategy::default());
-        let kernel = Kernel::new(base).ok();
+        let vars = Variations::new(base, cfg);
         let runs = (first..first + count)
-            .filter_map(|i| {
-                let v = variation(base, &batch, i, kernel.as_ref());
-                let sc = apply(base, &v, None);
-                let mut source = KernelRoutes::new(&sc).ok()?;
-                let lot = LotState::new(&sc);
-                let world = lot.world(&sc);
-                let mut ocfg = OptimiserConfig::from_scenario(&sc);
-                ocfg.seed = v.seed;
-                let plan = crate::planning::plan(
-                    &mut source,
-                    &sc,
-                    &world,
-                    &store.caches_for(&sc),
-                    sc.start,
-                    lot.occupancy(),
-                    &ocfg,
-                )
-                .1
-                .ok()?;
-                let clearance = super::closed_loop::clearance_along(&sc, &world, &plan.path);
-                Some((sc, v.seed, plan.path, clearance))
-            })
+            .filter_map(|i| vars.plan(base, i))
             .collect();
         TrackingObjective {
             runs,
@@ -383,22 +392,10 @@ impl TrackingObjective {
     ) -> Result<crate::control::tuning::Objective, crate::control::tuning::TuningError> {
         use crate::control::tuning::{CaseCost, Objective};
         let mut cases = Vec::with_capacity(self.runs.len());
-        for (sc, seed, path, clearance) in &self.runs {
-            let mut opts = SimOptions::from_scenario(sc);
-            opts.set_plant(self.plant);
-            let mut car = SimulatedCar::new(self.plant, *seed);
-            let mut ctrl = controller.clone();
-            let track = track_path_near_obstacles(
-                &mut ctrl,
-                &sc.driven_vehicle(),
-                sc.start,
-                path,
-                &opts.track,
-                &mut car,
-                Some(clearance),
-            )?;
-            let dt = opts.track.drive.dt_secs;
-            let e_run: f64 = lateral(&track, path).iter().map(|d| d * d * dt).sum();
+        for p in &self.runs {
+            let track = drive(p, SteeringLaw::FuzzyFf, self.plant, controller)?;
+            let dt = p.sc.controller.dt_s;
+            let e_run: f64 = lateral(&track, &p.path).iter().map(|d| d * d * dt).sum();
             let (d, h) = (track.final_distance_m, track.final_heading_error_rad);
             let penalty = if track.reached_true {
                 0.0
