@@ -139,6 +139,29 @@ done
 echo "  $ autopark track-bench scenarios/paper-lot-real-car.toml --runs 200 --random-occupancy 0.5 --controller controllers/paper-unoptimised.fll --controllers fuzzy-ff"
 "$bin" track-bench "$lot" --runs 200 --random-occupancy 0.5 --controllers fuzzy-ff \
   --controller "$here/controllers/paper-unoptimised.fll" --out "$out/track-bench-untuned" 2>/dev/null | sed 's/^/  /'
+echo "  $ autopark batch scenarios/paper-lot.toml --runs 1000 ${real[*]} --curvature-reserve 0.2 (0.1 m from parked cars)"
+"$bin" batch "$here/scenarios/paper-lot.toml" --runs 1000 "${real[@]}" --curvature-reserve 0.2 \
+  --out "$out/real-margin-0.1" 2>/dev/null | grep -E '^(parked|collisions)' | sed 's/^/  /'
+nobias="$out/paper-lot-real-car-no-bias.toml"
+sed -e 's/^preset = "realistic"$/preset = "realistic"\nbias_m = 0.0\nbias_heading_deg = 0.0/' \
+  -e "s|^file = \"../controllers/|file = \"$here/controllers/|" "$lot" > "$nobias"
+echo "  $ autopark batch paper-lot-real-car.toml with [plant] bias_m = 0, bias_heading_deg = 0 --runs 1000 ${real[*]}"
+"$bin" batch "$nobias" --runs 1000 "${real[@]}" --out "$out/real-no-bias" 2>/dev/null \
+  | grep -E '^(parked|collisions)' | sed 's/^/  /'
+for c in "" "--controller $here/controllers/paper-unoptimised.fll"; do
+  echo "  $ autopark batch scenarios/paper-lot-real-car.toml --runs 500 --seed 2 ${real[*]} ${c:+--controller paper-unoptimised.fll}"
+  "$bin" batch "$lot" --runs 500 --seed 2 "${real[@]}" $c --out "$out/real-seed2" 2>/dev/null \
+    | grep -E '^(parked|collisions)' | sed 's/^/  /'
+  echo "  $ autopark track-bench scenarios/paper-lot-real-car.toml --runs 200 --seed 2 --random-occupancy 0.5 --controllers fuzzy-ff,rear-wheel ${c:+--controller paper-unoptimised.fll}"
+  "$bin" track-bench "$lot" --runs 200 --seed 2 --random-occupancy 0.5 --controllers fuzzy-ff,rear-wheel $c \
+    --out "$out/track-bench-seed2" 2>/dev/null | sed -n '3,4p' | sed 's/^/  /'
+done
+for k in 1 2 3; do
+  echo "  $ autopark tpcap Case$k.csv --plant ideal && autopark tpcap-score Case$k.csv solution.csv"
+  "$bin" tpcap "$tpcap_dir/Case$k.csv" --plant ideal --out "$out/tpcap-ideal$k" > /dev/null
+  "$bin" tpcap-score "$tpcap_dir/Case$k.csv" "$out/tpcap-ideal$k/solution.csv" --out "$out/tpcap-ideal$k" \
+    | grep -E '^(terminal|collisions|TPCAP|limit)' | sed 's/^/  /'
+done
 echo "  $ autopark tune scenarios/paper-lot-real-car.toml --plant realistic --population 20 --generations 20 --variations 16 --controller controllers/paper-unoptimised.fll"
 "$bin" tune "$lot" --plant realistic --population 20 --generations 20 --variations 16 \
   --controller "$here/controllers/paper-unoptimised.fll" --out "$out/tune-realistic" | sed 's/^/  /'
