@@ -221,3 +221,44 @@ impl PlantArgs {
         }
     }
 }
+
+/// The motion limits a timed trajectory keeps and is scored against (TPCAP's by
+/// default): shared by `tpcap` and `tpcap-score`.
+#[derive(clap::Args, Clone, Debug, Default)]
+pub struct LimitsArgs {
+    /// Speed limit, m/s (default 2.5).
+    #[arg(long)]
+    pub v_max: Option<f64>,
+    /// Acceleration limit, m/s^2 (default 1).
+    #[arg(long)]
+    pub a_max: Option<f64>,
+    /// Steering-angle limit, rad (default 0.7).
+    #[arg(long)]
+    pub phi_max: Option<f64>,
+    /// Steering-rate limit, rad/s (default 0.5).
+    #[arg(long)]
+    pub omega_max: Option<f64>,
+}
+
+impl LimitsArgs {
+    /// TPCAP's limits with the flags given applied, checked.
+    pub fn limits(&self) -> Result<autopark::model::limits::Limits> {
+        let mut l = autopark::model::limits::Limits::default();
+        for (flag, given, field) in [
+            ("--v-max", self.v_max, &mut l.v_mps),
+            ("--a-max", self.a_max, &mut l.a_mps2),
+            ("--phi-max", self.phi_max, &mut l.phi_rad),
+            ("--omega-max", self.omega_max, &mut l.omega_rad_s),
+        ] {
+            if let Some(v) = given {
+                if !(v.is_finite() && v > 0.0) {
+                    bail!("argument `{flag}` = {v}: must be finite and > 0");
+                }
+                *field = v;
+            }
+        }
+        l.check()
+            .map_err(|e| anyhow::anyhow!("argument `--phi-max`: {e}"))?;
+        Ok(l)
+    }
+}

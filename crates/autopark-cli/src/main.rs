@@ -16,6 +16,7 @@ mod regions;
 mod report;
 mod run;
 mod tpcap;
+mod tpcap_all;
 mod tpcap_score;
 mod track_bench;
 mod tune;

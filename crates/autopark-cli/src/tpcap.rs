@@ -6,6 +6,7 @@ use autopark::collision::Margins;
 use autopark::control::TwoStageController;
 use autopark::io::run_record::Outcome;
 use autopark::sim::tpcap::{solve, tpcap_vehicle, SolveOptions, Solved};
+use autopark::sim::tpcap_score::Score;
 use clap::Parser;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -14,7 +15,12 @@ use std::path::{Path, PathBuf};
 #[derive(Parser)]
 pub struct Args {
     /// The case file (TPCAP format: start, goal, obstacle count, vertex counts, vertices).
-    pub case: PathBuf,
+    #[arg(required_unless_present = "all", conflicts_with = "all")]
+    pub case: Option<PathBuf>,
+    /// Solve every `*.csv` case in this folder instead: each into `OUT/<name>/`, and a
+    /// table of all of them in `OUT/tpcap.csv` and `OUT/tpcap.md`.
+    #[arg(long, value_name = "DIR")]
+    pub all: Option<PathBuf>,
     /// Output directory for run.json, trajectory.csv and solution.csv.
     #[arg(long, default_value = "out/tpcap")]
     pub out: PathBuf,
@@ -31,13 +37,33 @@ pub struct Args {
     /// Seed of the plant's noise.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// Time the search path as it is, without the smoothing QP.
+    #[arg(long)]
+    pub no_smooth: bool,
+    #[command(flatten)]
+    pub limits: crate::common::LimitsArgs,
 }
 
 /// Runs the command.
 pub fn run(a: Args) -> Result<()> {
-    let case = crate::files::tpcap_case(&a.case)
-        .with_context(|| format!("reading case {}", a.case.display()))?;
-    let car = tpcap_vehicle();
+    let opts = options(&a)?;
+    if let Some(dir) = &a.all {
+        return crate::tpcap_all::run(dir, &opts, &a.out);
+    }
+    let Some(path) = &a.case else {
+        anyhow::bail!("give a case file or --all DIR");
+    };
+    let (solved, _) = solve_one(path, &opts, &a.out)?;
+    print_summary(&solved, &a.out);
+    // A run that did not park is a failure for scripts, after its files are written.
+    if solved.record.outcome != Outcome::Parked {
+        anyhow::bail!("{}: not parked: {}", path.display(), solved.record.reason);
+    }
+    Ok(())
+}
+
+/// The solve options the flags ask for.
+fn options(a: &Args) -> Result<SolveOptions> {
     let mut opts = SolveOptions {
         margins: Margins::uniform(a.margin),
         ..SolveOptions::default()
@@ -50,19 +76,28 @@ pub fn run(a: Args) -> Result<()> {
     }
     .plant_or(opts.plant)?;
     opts.plant_seed = a.seed;
-    let mut ctrl = TwoStageController::paper_unoptimised();
-    let solved = solve(&case, &car, &mut ctrl, &opts)
-        .with_context(|| format!("solving {}", a.case.display()))?;
-    write_outputs(&solved, &case, &a.out)?;
-    print_summary(&solved, &a.out);
-    // A run that did not park is a failure for scripts, after its files are written.
-    if solved.record.outcome != Outcome::Parked {
-        anyhow::bail!("{}: not parked: {}", a.case.display(), solved.record.reason);
-    }
-    Ok(())
+    opts.timing.limits = a.limits.limits()?;
+    opts.timing.smooth = !a.no_smooth;
+    Ok(opts)
 }
 
-fn write_outputs(s: &Solved, case: &autopark::io::tpcap_csv::TpcapCase, out: &Path) -> Result<()> {
+/// Reads, solves and writes one case into `out`; returns the solve and its score.
+pub fn solve_one(path: &Path, opts: &SolveOptions, out: &Path) -> Result<(Solved, Score)> {
+    let case = crate::files::tpcap_case(path)
+        .with_context(|| format!("reading case {}", path.display()))?;
+    let mut ctrl = TwoStageController::paper_unoptimised();
+    let solved = solve(&case, &tpcap_vehicle(), &mut ctrl, opts)
+        .with_context(|| format!("solving {}", path.display()))?;
+    let score = write_outputs(&solved, &case, &opts.timing.limits, out)?;
+    Ok((solved, score))
+}
+
+fn write_outputs(
+    s: &Solved,
+    case: &autopark::io::tpcap_csv::TpcapCase,
+    limits: &autopark::model::limits::Limits,
+    out: &Path,
+) -> Result<Score> {
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let json = out.join("run.json");
     std::fs::write(&json, serde_json::to_string_pretty(&s.record)?)
@@ -71,16 +106,19 @@ fn write_outputs(s: &Solved, case: &autopark::io::tpcap_csv::TpcapCase, out: &Pa
     let traj = out.join("trajectory.csv");
     let mut w =
         csv::Writer::from_path(&traj).with_context(|| format!("writing {}", traj.display()))?;
-    w.write_record(["t", "x", "y", "theta", "phi", "v", "gear"])?;
-    for st in &s.record.steps {
+    w.write_record(["t", "x", "y", "theta", "v", "phi", "a", "omega", "gear"])?;
+    for r in &s.trajectory.points {
+        let p = s.local.to_case(r.pose());
         w.write_record([
-            format!("{:.3}", st.t),
-            format!("{:.6}", st.x),
-            format!("{:.6}", st.y),
-            format!("{:.6}", st.theta),
-            format!("{:.6}", st.phi),
-            format!("{:.4}", st.v),
-            st.gear.to_string(),
+            format!("{:.6}", r.t_s),
+            format!("{:.6}", p.x),
+            format!("{:.6}", p.y),
+            format!("{:.6}", r.theta_rad),
+            format!("{:.6}", r.v_mps),
+            format!("{:.6}", r.steer_rad),
+            format!("{:.6}", r.accel_mps2),
+            format!("{:.6}", r.steer_rate_rad_s),
+            r.gear.to_string(),
         ])?;
     }
     w.flush()
@@ -92,17 +130,16 @@ fn write_outputs(s: &Solved, case: &autopark::io::tpcap_csv::TpcapCase, out: &Pa
     writeln!(f, "t,x,y,theta")?;
     for [t, x, y, th] in s.solution_rows() {
         // Absolute coordinates can be ~1e9 m: print enough digits for 1e-6 m.
-        writeln!(f, "{t:.3},{x:.6},{y:.6},{th:.6}")?;
+        writeln!(f, "{t:.6},{x:.6},{y:.6},{th:.6}")?;
     }
     f.flush()
         .with_context(|| format!("writing {}", sol.display()))?;
     // The submission scored as TPCAP scores it (the rows as written, read back).
     let text = crate::files::read_text(&sol, "solution")?;
     let rows = autopark::io::tpcap_solution::parse(&text, &sol.display().to_string())?;
-    let score =
-        autopark::sim::tpcap_score::score(case, &tpcap_vehicle(), &rows, &Default::default());
+    let score = autopark::sim::tpcap_score::score(case, &tpcap_vehicle(), &rows, limits);
     crate::tpcap_score::write(&score, out)?;
-    Ok(())
+    Ok(score)
 }
 
 fn print_summary(s: &Solved, out: &Path) {
@@ -125,6 +162,19 @@ fn print_summary(s: &Solved, out: &Path) {
         s.plan.stats.elapsed_ms
     );
     println!("margin        {:.3} m", s.margins.other_m);
+    let g = &s.geometry;
+    println!(
+        "trajectory    {:.2} s, {:.2} m, {} runs smoothed ({} QP solves, {:.1} ms), {} as searched",
+        s.trajectory.duration_s(),
+        s.trajectory.length_m(),
+        g.runs_smoothed,
+        g.qp_solves,
+        s.timing_ms,
+        g.runs_as_searched.len()
+    );
+    for why in &g.runs_as_searched {
+        println!("fallback      {why}: the search's geometry is kept");
+    }
     for (m, why) in &s.failed_attempts {
         println!("fallback      margin {:.3} m failed: {why}", m.other_m);
     }

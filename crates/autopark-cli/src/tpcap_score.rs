@@ -4,7 +4,7 @@
 use anyhow::{Context, Result};
 use autopark::io::tpcap_csv::TpcapCase;
 use autopark::sim::tpcap::tpcap_vehicle;
-use autopark::sim::tpcap_score::{score, Limits, Score};
+use autopark::sim::tpcap_score::{score, Score};
 use std::path::{Path, PathBuf};
 
 /// Arguments of `autopark tpcap-score`.
@@ -17,6 +17,8 @@ pub struct Args {
     /// Output directory for score.json.
     #[arg(long, default_value = "out/tpcap-score")]
     out: PathBuf,
+    #[command(flatten)]
+    limits: crate::common::LimitsArgs,
 }
 
 /// Runs the command.
@@ -25,7 +27,7 @@ pub fn run(a: Args) -> Result<()> {
         .with_context(|| format!("reading case {}", a.case.display()))?;
     let text = crate::files::read_text(&a.solution, "solution")?;
     let rows = autopark::io::tpcap_solution::parse(&text, &a.solution.display().to_string())?;
-    let s = score(&case, &tpcap_vehicle(), &rows, &Limits::default());
+    let s = score(&case, &tpcap_vehicle(), &rows, &a.limits.limits()?);
     write(&s, &a.out)?;
     print(&case, &s);
     println!("wrote         {}/score.json", a.out.display());

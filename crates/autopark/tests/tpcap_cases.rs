@@ -6,7 +6,10 @@
 use autopark::collision::{Margins, ValidityChecker};
 use autopark::control::TwoStageController;
 use autopark::io::tpcap_csv::parse;
+use autopark::io::tpcap_solution::Sample;
+use autopark::model::limits::Limits;
 use autopark::sim::tpcap::{solve, tpcap_vehicle, SolveOptions};
+use autopark::sim::tpcap_score::score;
 
 // Case1 parallel, Case2 perpendicular (reverse in), Case3 angled (reverse in).
 const CASE1: &str = "-16.0199004975124,-13.5074626865672,0.200398553825878,-11.3930348258706,-14.7512437810945,0.379494743668899,3,4,4,4,-27.4772772205217,-20.1206970670547,-13.54449831631,-14.5639289410347,-12.8250820695946,-16.3677593831667,-26.7578609738064,-21.9245275091866,-7.33140777695847,-12.0859808080382,6.60137112725331,-6.52921268201827,7.32078737396869,-8.33304312415022,-6.61199153024308,-13.8898112501702,-26.6684777172482,-22.2659643815702,6.27303390041167,-9.05522345303718,7.63848515917477,-11.2058091855891,-25.9516158063976,-23.6314156403333\r\n";
@@ -42,12 +45,12 @@ fn the_files_read_as_documented() {
 
 /// Every shipped case: no driven step touches an obstacle (exact footprint, no
 /// margin), the plan keeps the 0.1 m margins, its curvature stays within
-/// tan(0.75) / 2.8, the plan ends on the goal and the driven end is within 0.1 m and 2
+/// tan(0.93 x 0.7) / 2.8 (room under TPCAP's 0.7 rad for smoothing), the plan ends on the goal and the driven end is within 0.1 m and 2
 /// degrees of it.
 #[test]
 fn shipped_cases_park_without_contact() {
     let car = tpcap_vehicle();
-    let kappa_max = 0.75f64.tan() / 2.8;
+    let kappa_max = (0.93f64 * 0.7).tan() / 2.8;
     for (n, text) in [(1, CASE1), (2, CASE2), (3, CASE3)] {
         let case = parse(&format!("Case{n}.csv"), text).expect("parses");
         let opts = SolveOptions::default();
@@ -83,16 +86,43 @@ fn shipped_cases_park_without_contact() {
         assert_eq!(s.record.outcome, autopark::io::run_record::Outcome::Parked);
         // The driven steering never exceeds the TPCAP limit of 0.75 rad.
         assert!(s.track.steps().all(|st| st.phi_rad.abs() <= 0.75 + 1e-12));
-        // Solution rows: strictly increasing time on the 0.05 s grid, ending where the
-        // car stopped, in the case's coordinates.
+        // The submission is the planned trajectory, scored as TPCAP scores it: the goal
+        // within 1 cm / 1 deg, no collision frame at 1 ms, every limit kept (the
+        // competition allows 1 %; the profile aims 0.5 % under), every run smoothed.
         let rows = s.solution_rows();
         assert!(rows.windows(2).all(|w| w[1][0] > w[0][0]));
-        assert!(rows.windows(2).all(|w| ((w[1][0] - w[0][0]) / 0.05
-            - ((w[1][0] - w[0][0]) / 0.05).round())
-        .abs()
-            < 1e-6));
-        let last = rows.last().copied().expect("rows");
-        assert!((last[1] - fin_case.x).abs() < 1e-9 && (last[2] - fin_case.y).abs() < 1e-9);
+        let samples: Vec<Sample> = rows
+            .iter()
+            .map(|&[t, x, y, theta]| Sample { t, x, y, theta })
+            .collect();
+        let score = score(&case, &car, &samples, &Limits::default());
+        assert!(score.reached, "Case{n}: {score:?}");
+        assert!(score.terminal_error_m < 1e-6, "Case{n}");
+        assert_eq!(score.collision_frames, 0, "Case{n}");
+        assert!(score.exceeded.is_empty(), "Case{n}: {:?}", score.exceeded);
+        assert!(
+            s.geometry.runs_as_searched.is_empty(),
+            "Case{n}: {:?}",
+            s.geometry
+        );
+        // No faster than the limits allow: each run at least the time of its length
+        // at 1 m/s^2 from rest to rest (2 sqrt(L / a)).
+        let bound: f64 = s
+            .trajectory
+            .to_path(car.wheelbase)
+            .segments
+            .iter()
+            .map(|seg| 2.0 * seg.length_m().sqrt())
+            .sum();
+        assert!(
+            score.execution_s >= bound,
+            "Case{n}: {} < {bound}",
+            score.execution_s
+        );
+        println!(
+            "Case{n}: trajectory {:.2} s (bound {bound:.2} s), cost {:.1}, {} gear changes",
+            score.execution_s, score.cost, score.gear_changes
+        );
         println!(
             "Case{n}: plan {:.2} m, {} gear runs, {} expansions, {:.1} ms; final {:.4} m {:.3} deg",
             path.length_m(),

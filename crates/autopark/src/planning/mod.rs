@@ -6,5 +6,9 @@ pub mod optimiser;
 pub mod planner;
 pub mod route;
 pub mod rs_path;
+pub mod smoother;
+pub mod time_profile;
+pub mod timed_path;
+pub mod trajectory;
 
 pub use planner::plan;

@@ -22,6 +22,8 @@ use crate::io::tpcap_csv::TpcapCase;
 use crate::model::angle::heading_error;
 use crate::model::vehicle::{Pose, Vehicle};
 use crate::planning::hybrid_astar::{self, HybridOptions, HybridPlan, PlanError};
+use crate::planning::timed_path::{search_vehicle, timed, Geometry};
+use crate::planning::trajectory::Trajectory;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -200,6 +202,8 @@ pub struct SolveOptions {
     pub plant: crate::model::plant::PlantParams,
     /// Seed of the plant's noise.
     pub plant_seed: u64,
+    /// Smoothing and timing of the plan (the limits are TPCAP's by default).
+    pub timing: crate::planning::timed_path::TimingOptions,
 }
 
 impl Default for SolveOptions {
@@ -215,6 +219,7 @@ impl Default for SolveOptions {
             fallback_after_expansions: 30_000,
             plant: crate::model::plant::PlantParams::ideal(),
             plant_seed: 0,
+            timing: crate::planning::timed_path::TimingOptions::default(),
         }
     }
 }
@@ -226,6 +231,12 @@ pub struct Solved {
     pub local: LocalProblem,
     /// The hybrid A* plan (local frame).
     pub plan: HybridPlan,
+    /// The planned trajectory (local frame): the submission.
+    pub trajectory: Trajectory,
+    /// How its geometry was made (smoothed runs, runs kept as searched).
+    pub geometry: Geometry,
+    /// Wall time of smoothing and timing, ms.
+    pub timing_ms: f64,
     /// The driven run (local frame).
     pub track: TrackRun,
     /// Driven steps whose footprint touches an obstacle or leaves the area (no margin).
@@ -239,20 +250,17 @@ pub struct Solved {
 }
 
 impl Solved {
-    /// The driven trajectory in the case's coordinates, as the competition's solution
-    /// rows `(t, x, y, theta)`: one per control step, strictly increasing in time (the
-    /// stop record that closes a segment and the first step of the next share a time,
-    /// and only the first is kept).
+    /// The planned trajectory in the case's coordinates, as the competition's solution
+    /// rows `(t, x, y, theta)`, heading continuous.
     pub fn solution_rows(&self) -> Vec<[f64; 4]> {
-        let mut rows: Vec<[f64; 4]> = Vec::new();
-        for st in self.track.steps() {
-            if rows.last().is_some_and(|r| st.t <= r[0] + 1e-9) {
-                continue;
-            }
-            let p = self.local.to_case(st.pose);
-            rows.push([st.t, p.x, p.y, p.theta]);
-        }
-        rows
+        self.trajectory
+            .points
+            .iter()
+            .map(|r| {
+                let p = self.local.to_case(r.pose());
+                [r.t_s, p.x, p.y, r.theta_rad]
+            })
+            .collect()
     }
 }
 
@@ -338,7 +346,12 @@ pub fn solve(
 ) -> Result<Solved, SolveError> {
     let t0 = std::time::Instant::now();
     let local = case.local(vehicle, opts.boundary_margin_m)?;
-    let (plan, margins, failed_attempts) = plan_with_fallbacks(&local, vehicle, opts)?;
+    let searcher = search_vehicle(vehicle, &opts.timing.limits);
+    let (plan, margins, failed_attempts) = plan_with_fallbacks(&local, &searcher, opts)?;
+    let t1 = std::time::Instant::now();
+    let (trajectory, geometry) = timed(&plan.path, &local.world, vehicle, &opts.timing);
+    let timing_ms = t1.elapsed().as_secs_f64() * 1e3;
+    let driven_path = trajectory.to_path(vehicle.wheelbase);
     let mut sim = crate::sim::SimOptions {
         track: TrackOptions::feed_forward(),
         max_time_s: f64::INFINITY,
@@ -350,8 +363,14 @@ pub fn solve(
     sim.track.drive.dt_secs = opts.dt_s;
     sim.set_plant(opts.plant);
     let mut car = crate::sim::car::SimulatedCar::new(opts.plant, opts.plant_seed);
-    let track =
-        crate::control::track_path(ctrl, vehicle, local.start, &plan.path, &sim.track, &mut car)?;
+    let track = crate::control::track_path(
+        ctrl,
+        vehicle,
+        local.start,
+        &driven_path,
+        &sim.track,
+        &mut car,
+    )?;
     let mut contacts = 0;
     let mut steps = Vec::new();
     let mut driven = 0.0;
@@ -447,6 +466,9 @@ pub fn solve(
     Ok(Solved {
         local,
         plan,
+        trajectory,
+        geometry,
+        timing_ms,
         track,
         contacts,
         margins,

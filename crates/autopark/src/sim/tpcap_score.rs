@@ -24,30 +24,7 @@ use crate::model::vehicle::{Pose, Vehicle};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
-/// The limits a trajectory is checked against.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Limits {
-    /// |v|, m/s.
-    pub v_mps: f64,
-    /// |a|, m/s^2.
-    pub a_mps2: f64,
-    /// |phi|, rad.
-    pub phi_rad: f64,
-    /// |omega|, rad/s.
-    pub omega_rad_s: f64,
-}
-
-impl Default for Limits {
-    /// CommonParking's TPCAP vehicle: 2.5 m/s, 1 m/s^2, 0.7 rad, 0.5 rad/s.
-    fn default() -> Self {
-        Limits {
-            v_mps: 2.5,
-            a_mps2: 1.0,
-            phi_rad: 0.7,
-            omega_rad_s: 0.5,
-        }
-    }
-}
+pub use crate::model::limits::Limits;
 
 /// A limit exceeded.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -1,0 +1,237 @@
+//! From a search path to a timed trajectory: each gear run smoothed inside a corridor of
+//! its own clearance ([`super::smoother`]), checked for contact and steering, then the
+//! whole timed at the limits ([`super::time_profile`]).
+//!
+//! The smoothed run is checked on the motion the TPCAP evaluator replays (rows joined by
+//! straight lines with the heading interpolated), at `check_step_m`, keeping
+//! `check_margin_m`. Where it touches, the corridor is narrowed around the contact and
+//! the QP solved again; a run that still fails after `max_solves` keeps the search's
+//! geometry. That fallback is counted in [`Geometry`], never hidden: it is slower (the
+//! search's steering jumps are driven at the speed the steering rate allows) but within
+//! every limit, since the search's own steering stays inside them.
+
+use super::smoother::{headings, smooth_run, Ends, SmoothError, Weights, MIN_ROWS};
+use super::time_profile::{time_runs, HEADROOM};
+use super::trajectory::Trajectory;
+use crate::collision::ValidityChecker;
+use crate::model::angle::wrap_pi;
+use crate::model::limits::Limits;
+use crate::model::path::{Gear, Path, Segment};
+use crate::model::vehicle::{Pose, Vehicle};
+use crate::model::world::{Margins, World};
+use serde::{Deserialize, Serialize};
+
+/// How a path becomes a trajectory.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TimingOptions {
+    /// The limits the trajectory keeps.
+    pub limits: Limits,
+    /// Smooth the runs (false: time the search path as it is).
+    pub smooth: bool,
+    /// Row spacing of a smoothed run, m.
+    pub ds_m: f64,
+    /// Widest corridor half-width, m.
+    pub corridor_max_m: f64,
+    /// Clearance a smoothed footprint keeps, m (the corridor is half the reference's
+    /// clearance beyond it).
+    pub check_margin_m: f64,
+    /// Spacing of the contact check along the replayed motion, m.
+    pub check_step_m: f64,
+    /// QP solves per run before its search geometry is kept.
+    pub max_solves: usize,
+}
+
+impl Default for TimingOptions {
+    fn default() -> Self {
+        TimingOptions {
+            limits: Limits::default(),
+            smooth: true,
+            ds_m: 0.1,
+            corridor_max_m: 0.5,
+            check_margin_m: 0.01,
+            check_step_m: 0.01,
+            max_solves: 8,
+        }
+    }
+}
+
+/// How each run's geometry was made.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Geometry {
+    /// Runs smoothed.
+    pub runs_smoothed: usize,
+    /// Runs that kept the search's geometry, with why.
+    pub runs_as_searched: Vec<String>,
+    /// QP solves over all runs.
+    pub qp_solves: usize,
+}
+
+/// The steering the search may use so that smoothing has room under the limit.
+pub const SEARCH_STEER_FRACTION: f64 = 0.93;
+
+/// The vehicle the search should plan with: its steering limit at
+/// [`SEARCH_STEER_FRACTION`] of `limits.phi_rad` when that is tighter.
+pub fn search_vehicle(vehicle: &Vehicle, limits: &Limits) -> Vehicle {
+    Vehicle {
+        phi_max_rad: vehicle
+            .phi_max_rad
+            .min(limits.phi_rad * SEARCH_STEER_FRACTION),
+        ..*vehicle
+    }
+}
+
+/// Times `path` for `vehicle` in `world` under `opts`.
+pub fn timed(
+    path: &Path,
+    world: &World,
+    vehicle: &Vehicle,
+    opts: &TimingOptions,
+) -> (Trajectory, Geometry) {
+    let mut geometry = Geometry::default();
+    let checker = ValidityChecker::new(vehicle, world, Margins::uniform(opts.check_margin_m));
+    let contact = ValidityChecker::contact(vehicle, world);
+    let mut runs = Vec::new();
+    for (k, seg) in path.segments.iter().enumerate() {
+        let searched: Vec<Pose> = seg.points.iter().map(|p| p.pose).collect();
+        if !opts.smooth {
+            geometry
+                .runs_as_searched
+                .push(format!("run {}: smoothing off", k + 1));
+            runs.push((seg.gear, searched));
+            continue;
+        }
+        match smooth_segment(
+            seg,
+            vehicle,
+            &checker,
+            &contact,
+            opts,
+            &mut geometry.qp_solves,
+        ) {
+            Ok(rows) => {
+                geometry.runs_smoothed += 1;
+                runs.push((seg.gear, rows));
+            }
+            Err(why) => {
+                geometry
+                    .runs_as_searched
+                    .push(format!("run {}: {why}", k + 1));
+                runs.push((seg.gear, searched));
+            }
+        }
+    }
+    let points = time_runs(&runs, vehicle.wheelbase, &opts.limits);
+    (Trajectory { points }, geometry)
+}
+
+/// `seg` resampled at the nearest spacing to `ds_m` that divides it.
+fn resample(seg: &Segment, ds_m: f64) -> (Vec<Pose>, f64) {
+    let len = seg.length_m();
+    let n = ((len / ds_m).round() as usize).max(1);
+    let rows = (0..=n)
+        .filter_map(|i| seg.pose_at(len * i as f64 / n as f64))
+        .collect();
+    (rows, len / n as f64)
+}
+
+/// The first row whose interval, replayed, breaks the margin.
+pub fn first_contact(rows: &[Pose], checker: &ValidityChecker, step_m: f64) -> Option<usize> {
+    for (i, w) in rows.windows(2).enumerate() {
+        let (a, b) = (w[0], w[1]);
+        let dth = wrap_pi(b.theta - a.theta);
+        let n = (((b.position() - a.position()).length() / step_m).ceil() as usize).max(1);
+        for j in 0..n {
+            let u = j as f64 / n as f64;
+            let p = Pose::new(
+                a.x + u * (b.x - a.x),
+                a.y + u * (b.y - a.y),
+                a.theta + u * dth,
+            );
+            if !checker.is_valid(p) {
+                return Some(i);
+            }
+        }
+    }
+    rows.last()
+        .filter(|p| !checker.is_valid(**p))
+        .map(|_| rows.len() - 1)
+}
+
+/// The largest steering the rows ask for between two of them, and where.
+fn worst_steer(rows: &[Pose], gear: Gear, wheelbase: f64) -> (f64, usize) {
+    let mut worst = (0.0, 0);
+    for (i, w) in rows.windows(2).enumerate() {
+        let ds = (w[1].position() - w[0].position()).length();
+        if ds > 1e-9 {
+            let phi = (wheelbase * wrap_pi(w[1].theta - w[0].theta) / (gear.sign() * ds)).atan();
+            if phi.abs() > worst.0 {
+                worst = (phi.abs(), i);
+            }
+        }
+    }
+    worst
+}
+
+fn smooth_segment(
+    seg: &Segment,
+    vehicle: &Vehicle,
+    checker: &ValidityChecker,
+    contact: &ValidityChecker,
+    opts: &TimingOptions,
+    solves: &mut usize,
+) -> Result<Vec<Pose>, String> {
+    let (reference, ds) = resample(seg, opts.ds_m);
+    if reference.len() < MIN_ROWS {
+        return Err(format!("{} rows, too short to smooth", reference.len()));
+    }
+    let mut corridor: Vec<f64> = reference
+        .iter()
+        .map(|p| {
+            let free = contact.slack(*p).distance_m - opts.check_margin_m;
+            (0.5 * free).clamp(0.0, opts.corridor_max_m)
+        })
+        .collect();
+    let phi_cap = opts.limits.phi_rad * HEADROOM;
+    let mut kappa_max = phi_cap.tan() / vehicle.wheelbase;
+    let weights = Weights::default();
+    let mut last = String::new();
+    let mut ends = Ends::Straight;
+    for _ in 0..opts.max_solves {
+        *solves += 1;
+        let pts = match smooth_run(
+            &reference, seg.gear, ds, &corridor, kappa_max, ends, &weights,
+        ) {
+            Ok(p) => p,
+            // No room to straighten the wheels before the stop: keep the search's ends.
+            Err(SmoothError::Solver(_)) if ends == Ends::Straight => {
+                ends = Ends::AsSearched;
+                last = "no room for straight ends".into();
+                continue;
+            }
+            Err(e) => return Err(e.to_string()),
+        };
+        let first = reference[0];
+        let end = reference[reference.len() - 1];
+        let rows = headings(&pts, seg.gear, first, end);
+        let (phi, at) = worst_steer(&rows, seg.gear, vehicle.wheelbase);
+        if phi > phi_cap {
+            kappa_max *= 0.98 * phi_cap.tan() / phi.tan();
+            last = format!("steering {phi:.4} rad at row {at}");
+            continue;
+        }
+        match first_contact(&rows, checker, opts.check_step_m) {
+            None => return Ok(rows),
+            Some(i) => {
+                last = format!("contact at row {i}");
+                let lo = i.saturating_sub(15);
+                let hi = (i + 16).min(corridor.len());
+                corridor[lo..hi].iter_mut().for_each(|w| *w *= 0.25);
+            }
+        }
+    }
+    Err(format!(
+        "not clear after {} solves ({last})",
+        opts.max_solves
+    ))
+}

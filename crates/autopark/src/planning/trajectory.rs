@@ -1,0 +1,128 @@
+//! A timed trajectory: what a car (or the TPCAP evaluator) executes, where a [`Path`] is
+//! only geometry. Every row carries time, the rear-axle pose, speed, steering, and their
+//! rates, so a user can check the limits row by row without re-deriving anything.
+//!
+//! [`Path`]: crate::model::path::Path
+
+use crate::model::path::{Gear, Path, Segment};
+use crate::model::vehicle::Pose;
+use serde::{Deserialize, Serialize};
+
+/// One row of a trajectory.
+///
+/// Speed is the car's at the row. Steering is the one held over the interval that starts
+/// at the row (a bicycle's steering is what turns its heading between two rows), and
+/// acceleration and steering rate are the changes between the two intervals that meet at
+/// the row, over the time between their midpoints: the same differences the TPCAP
+/// evaluator takes, so that a row's figures are the ones it scores.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TrajectoryPoint {
+    /// Time from the start, s.
+    pub t_s: f64,
+    /// Rear-axle position, m.
+    pub x_m: f64,
+    /// Rear-axle position, m.
+    pub y_m: f64,
+    /// Heading, rad (continuous: not wrapped, so that it can be interpolated).
+    pub theta_rad: f64,
+    /// Signed speed at the row, m/s (negative in reverse).
+    pub v_mps: f64,
+    /// Steering angle over the interval that starts here, rad (positive turns left).
+    pub steer_rad: f64,
+    /// Signed acceleration `dv/dt` at the row, m/s^2.
+    pub accel_mps2: f64,
+    /// Steering rate `dphi/dt` at the row, rad/s.
+    pub steer_rate_rad_s: f64,
+    /// Gear of the interval that starts here.
+    pub gear: Gear,
+}
+
+impl TrajectoryPoint {
+    /// The pose of the row.
+    pub fn pose(&self) -> Pose {
+        Pose::new(self.x_m, self.y_m, self.theta_rad)
+    }
+}
+
+/// A timed trajectory, rows in time order.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Trajectory {
+    /// Rows, time strictly increasing.
+    pub points: Vec<TrajectoryPoint>,
+}
+
+impl Trajectory {
+    /// Time of the last row, s.
+    pub fn duration_s(&self) -> f64 {
+        self.points.last().map_or(0.0, |p| p.t_s)
+    }
+
+    /// Changes of the direction of travel.
+    pub fn gear_changes(&self) -> usize {
+        self.points
+            .windows(2)
+            .filter(|w| w[0].gear != w[1].gear)
+            .count()
+    }
+
+    /// Distance driven, m (sum of the chords between rows).
+    pub fn length_m(&self) -> f64 {
+        self.points
+            .windows(2)
+            .map(|w| (w[1].x_m - w[0].x_m).hypot(w[1].y_m - w[0].y_m))
+            .sum()
+    }
+
+    /// The largest |value| of each quantity: `(v, a, phi, omega)`.
+    pub fn peaks(&self) -> (f64, f64, f64, f64) {
+        self.points.iter().fold((0.0, 0.0, 0.0, 0.0), |m, p| {
+            (
+                m.0.max(p.v_mps.abs()),
+                m.1.max(p.accel_mps2.abs()),
+                m.2.max(p.steer_rad.abs()),
+                m.3.max(p.steer_rate_rad_s.abs()),
+            )
+        })
+    }
+
+    /// The rows as a path of gear runs (curvature `tan(phi) / l` from each row's
+    /// steering), for a tracker to follow.
+    pub fn to_path(&self, wheelbase_m: f64) -> Path {
+        let mut segments: Vec<Segment> = Vec::new();
+        let mut run: Vec<(Pose, f64)> = Vec::new();
+        let mut gear = self.points.first().map_or(Gear::Forward, |p| p.gear);
+        for (i, p) in self.points.iter().enumerate() {
+            let kappa = p.steer_rad.tan() / wheelbase_m;
+            if p.gear != gear && i > 0 {
+                // The cusp row ends this run and starts the next.
+                run.push((p.pose(), run.last().map_or(kappa, |r| r.1)));
+                segments.push(Segment::from_samples(gear, std::mem::take(&mut run)));
+                gear = p.gear;
+            }
+            run.push((p.pose(), kappa));
+        }
+        if run.len() > 1 {
+            segments.push(Segment::from_samples(gear, run));
+        }
+        Path::new(segments)
+    }
+
+    /// The pose at time `t_s`, interpolated linearly in position and heading between
+    /// rows (as the TPCAP evaluator does), clamped to the ends.
+    pub fn pose_at(&self, t_s: f64) -> Option<Pose> {
+        let first = self.points.first()?;
+        if t_s <= first.t_s {
+            return Some(first.pose());
+        }
+        let i = self.points.partition_point(|p| p.t_s < t_s);
+        let (Some(a), Some(b)) = (self.points.get(i.wrapping_sub(1)), self.points.get(i)) else {
+            return self.points.last().map(|p| p.pose());
+        };
+        let u = ((t_s - a.t_s) / (b.t_s - a.t_s).max(1e-12)).clamp(0.0, 1.0);
+        Some(Pose::new(
+            a.x_m + u * (b.x_m - a.x_m),
+            a.y_m + u * (b.y_m - a.y_m),
+            a.theta_rad + u * (b.theta_rad - a.theta_rad),
+        ))
+    }
+}
