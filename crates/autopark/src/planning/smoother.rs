@@ -87,16 +87,55 @@ fn add_square(p: &mut Vec<(usize, usize, f64)>, terms: &[(usize, f64)], w: f64) 
     }
 }
 
-/// How a smoothed run ends.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Ends {
-    /// Straight: the first and last three rows on the end poses' lines, so the steering
-    /// is zero at both stops.
-    Straight,
-    /// As searched: the first and last three rows kept, with the search's curvature
-    /// there (always feasible, since the reference itself is a solution; the steering
-    /// then changes at the stop, which the timing pays for).
-    AsSearched,
+/// How a smoothed run starts and ends: at a given curvature (the first or last two
+/// rows on the end pose's line, the third set off it by `kappa ds^2`), or as searched
+/// (the first or last three rows kept).
+///
+/// Zero curvature at a stop means the wheels are straight there; the curvature the
+/// previous run ended with means the steering need not change while the car stands at
+/// the cusp. The search's own ends are always feasible, since the reference itself is
+/// a solution; the steering then changes at the stop, which the timing pays for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ends {
+    /// Curvature at the first row, or `None` for the search's.
+    pub start_kappa: Option<f64>,
+    /// Curvature at the last row, or `None` for the search's.
+    pub end_kappa: Option<f64>,
+    /// Near an end with a given curvature, bound the change of curvature so that the
+    /// steering can follow it while the car brakes to (or pulls away from) the stop.
+    pub ramp: Option<StopRamp>,
+}
+
+/// The car's limits near a stop: within `v_max^2 / (2 a)` of it the speed is at most
+/// `sqrt(2 a d)`, so the steering, at most `omega` per second, can change by at most
+/// `omega / sqrt(2 a d)` per metre, and the curvature by that over the wheelbase
+/// (`dkappa / dphi = sec^2 phi / l >= 1 / l`). A run whose curvature changes faster
+/// there would make the car stand still to steer.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StopRamp {
+    /// Acceleration limit, m/s^2.
+    pub accel_mps2: f64,
+    /// Speed limit, m/s.
+    pub v_max_mps: f64,
+    /// Steering-rate limit, rad/s.
+    pub steer_rate_rad_s: f64,
+    /// Wheelbase, m.
+    pub wheelbase_m: f64,
+}
+
+impl Ends {
+    /// Straight wheels at both stops.
+    pub const STRAIGHT: Ends = Ends {
+        start_kappa: Some(0.0),
+        end_kappa: Some(0.0),
+        ramp: None,
+    };
+    /// The search's ends.
+    pub const AS_SEARCHED: Ends = Ends {
+        start_kappa: None,
+        end_kappa: None,
+        ramp: None,
+    };
 }
 
 /// The objective `1/2 z' P z + q' z` over `z = (x0, y0, x1, y1, ...)`, P's upper
@@ -225,33 +264,64 @@ pub fn smooth_run(
     let dir = |pose: &Pose| pose.heading() * gear.sign();
     let (r0, rn) = (reference[0], reference[n - 1]);
     let (d0, dn) = (dir(&r0), dir(&rn));
-    let fixed: Vec<(usize, DVec2)> = match ends {
-        Ends::Straight => vec![
-            (0, r0.position()),
-            (1, r0.position() + d0 * ds_m),
-            (n - 1, rn.position()),
-            (n - 2, rn.position() - dn * ds_m),
-        ],
-        Ends::AsSearched => [0, 1, 2, n - 3, n - 2, n - 1]
-            .into_iter()
-            .map(|i| (i, reference[i].position()))
-            .collect(),
-    };
-    for (i, at) in fixed {
-        row(&[(x(i), 1.0)], at.x, &mut ab);
-        row(&[(y(i), 1.0)], at.y, &mut ab);
-    }
-    if ends == Ends::Straight {
-        // Zero curvature at the ends: the third row on the end line.
-        for (i, o, d) in [(2, r0.position(), d0), (n - 3, rn.position(), dn)] {
+    // Each end: (row 0 or n-1, the next row inwards, the third, the direction inwards
+    // along the motion, the curvature asked for).
+    let sides = [
+        (0, 1, 2, d0, r0, ends.start_kappa),
+        (n - 1, n - 2, n - 3, -dn, rn, ends.end_kappa),
+    ];
+    for (i0, i1, i2, inward, r, kappa) in sides {
+        let fixed: Vec<(usize, DVec2)> = match kappa {
+            Some(_) => vec![(i0, r.position()), (i1, r.position() + inward * ds_m)],
+            None => [i0, i1, i2]
+                .into_iter()
+                .map(|i| (i, reference[i].position()))
+                .collect(),
+        };
+        for (i, at) in fixed {
+            row(&[(x(i), 1.0)], at.x, &mut ab);
+            row(&[(y(i), 1.0)], at.y, &mut ab);
+        }
+        if let Some(k) = kappa {
+            // n . (P0 - 2 P1 + P2) = kappa ds^2 with n the heading's normal (the same
+            // sign in either gear), P0 and P1 fixed as above.
+            let nrm = DVec2::new(-r.theta.sin(), r.theta.cos());
+            let base = r.position() + inward * (2.0 * ds_m);
             row(
-                &[(x(i), -d.y), (y(i), d.x)],
-                -d.y * o.x + d.x * o.y,
+                &[(x(i2), nrm.x), (y(i2), nrm.y)],
+                nrm.dot(base) + k * ds_m * ds_m,
                 &mut ab,
             );
         }
     }
     let equalities = ab.1.len();
+    if let Some(r) = ends.ramp {
+        let len = ds_m * (n - 1) as f64;
+        for (i, rf) in reference.iter().enumerate().take(n - 2).skip(1) {
+            // Third difference between rows i-1 .. i+2: the change of curvature times ds^3.
+            let s_mid = ds_m * (i as f64 + 0.5);
+            let (d_start, d_end) = (s_mid, len - s_mid);
+            let near_start = ends.start_kappa.is_some() && d_start <= d_end;
+            let near_end = ends.end_kappa.is_some() && d_end < d_start;
+            if !(near_start || near_end) {
+                continue;
+            }
+            let v = (2.0 * r.accel_mps2 * d_start.min(d_end)).sqrt();
+            if v >= r.v_max_mps {
+                continue;
+            }
+            let sigma = r.steer_rate_rad_s / (v.max(1e-3) * r.wheelbase_m);
+            let bound = sigma * ds_m.powi(3);
+            let nrm = DVec2::new(-rf.theta.sin(), rf.theta.cos());
+            let t: Vec<(usize, f64)> = [(i - 1, -1.0), (i, 3.0), (i + 1, -3.0), (i + 2, 1.0)]
+                .iter()
+                .flat_map(|&(j, c)| [(x(j), c * nrm.x), (y(j), c * nrm.y)])
+                .collect();
+            row(&t, bound, &mut ab);
+            let neg: Vec<(usize, f64)> = t.iter().map(|&(j, c)| (j, -c)).collect();
+            row(&neg, bound, &mut ab);
+        }
+    }
     for i in 2..n - 2 {
         let (r, w) = (reference[i], corridor_m[i]);
         row(&[(x(i), 1.0)], r.x + w, &mut ab);
@@ -333,7 +403,7 @@ mod tests {
             0.1,
             &w,
             0.25,
-            Ends::Straight,
+            Ends::STRAIGHT,
             &Weights::default(),
         )
         .unwrap();
@@ -357,7 +427,7 @@ mod tests {
             0.1,
             &w,
             0.27,
-            Ends::Straight,
+            Ends::STRAIGHT,
             &Weights::default(),
         )
         .unwrap();

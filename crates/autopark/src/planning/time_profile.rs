@@ -58,12 +58,16 @@ pub fn time_runs(
             cap[k] = 0.0;
         }
     }
+    // An interval of length ds with a steering change `jump` at an end must last
+    // jump / omega: the mean of its end speeds at most ds omega / jump. Each end gets
+    // that bound, or twice it when the other end stands still (a cusp or a stop).
+    let stops: Vec<bool> = cap.iter().map(|c| *c == 0.0).collect();
     for k in 0..iv.len() {
         let jump = jump_at(&iv, k);
         if jump > 0.0 {
             let c = iv[k].ds * om_max / jump;
-            cap[k] = cap[k].min(c);
-            cap[k + 1] = cap[k + 1].min(c);
+            cap[k] = cap[k].min(if stops[k + 1] { 2.0 * c } else { c });
+            cap[k + 1] = cap[k + 1].min(if stops[k] { 2.0 * c } else { c });
         }
     }
     // Forward (acceleration) and backward (braking) passes.
@@ -236,6 +240,30 @@ mod tests {
         assert!(a_worst <= 1.0 + 1e-9, "accel {a_worst}");
         let phi = rows.iter().fold(0.0f64, |m, r| m.max(r.steer_rad));
         assert!((phi - (2.8f64 * 0.25).atan()).abs() < 1e-3, "{phi}");
+    }
+
+    #[test]
+    fn a_steering_reversal_at_a_cusp_takes_what_the_rate_limit_needs_and_no_more() {
+        // Left lock forward, right lock in reverse: the steering changes by
+        // 2 atan(2.8 * 0.25) = 1.222 rad across the cusp. The evaluator takes that change
+        // over the time between the two intervals' midpoints, so each must last
+        // 1.222 / (0.5 * 0.995) = 2.456 s: at least, and (the cusp standing still)
+        // no more than that either.
+        let a = Segment::arc(Pose::new(0.0, 0.0, 0.0), 0.25, 3.0, Gear::Forward, 0.1);
+        let b = Segment::arc(a.end().unwrap(), -0.25, 3.0, Gear::Reverse, 0.1);
+        let rows = time_runs(
+            &[(Gear::Forward, poses(&a)), (Gear::Reverse, poses(&b))],
+            2.8,
+            &Limits::default(),
+        );
+        let cusp = rows.iter().position(|r| r.gear == Gear::Reverse).unwrap();
+        let need = 2.0 * (2.8f64 * 0.25).atan() / (0.5 * HEADROOM);
+        let before = rows[cusp].t_s - rows[cusp - 1].t_s;
+        let after = rows[cusp + 1].t_s - rows[cusp].t_s;
+        for d in [before, after] {
+            assert!(d >= need - 1e-9 && d <= need * 1.01, "{d} vs {need}");
+        }
+        assert!((rows[cusp].steer_rate_rad_s.abs() - 0.5 * HEADROOM).abs() < 0.01);
     }
 
     #[test]

@@ -10,7 +10,7 @@
 //! search's steering jumps are driven at the speed the steering rate allows) but within
 //! every limit, since the search's own steering stays inside them.
 
-use super::smoother::{headings, smooth_run, Ends, SmoothError, Weights, MIN_ROWS};
+use super::smoother::{headings, smooth_run, Ends, SmoothError, StopRamp, Weights, MIN_ROWS};
 use super::time_profile::{time_runs, HEADROOM};
 use super::trajectory::Trajectory;
 use crate::collision::ValidityChecker;
@@ -51,7 +51,7 @@ impl Default for TimingOptions {
             corridor_max_m: 0.5,
             check_margin_m: 0.01,
             check_step_m: 0.01,
-            max_solves: 8,
+            max_solves: 12,
         }
     }
 }
@@ -67,6 +67,11 @@ pub struct Geometry {
     pub qp_solves: usize,
 }
 
+/// Narrowest corridor, m: a box of zero width makes the QP's interior empty, which an
+/// interior-point solver reports as infeasible even though the reference lies in it.
+/// Where the reference has no clearance to spare, the contact check narrows it further.
+pub const CORRIDOR_FLOOR_M: f64 = 1e-3;
+
 /// The steering the search may use so that smoothing has room under the limit.
 pub const SEARCH_STEER_FRACTION: f64 = 0.93;
 
@@ -81,17 +86,44 @@ pub fn search_vehicle(vehicle: &Vehicle, limits: &Limits) -> Vehicle {
     }
 }
 
-/// Times `path` for `vehicle` in `world` under `opts`.
+/// Times `path` for `vehicle` in `world` under `opts`: smoothed twice, with and without
+/// the curvature ramps at the stops ([`StopRamp`]), and the faster kept (a ramp lets
+/// the steering turn while the car brakes, but it also bends the run, and which wins
+/// depends on the room there is).
 pub fn timed(
     path: &Path,
     world: &World,
     vehicle: &Vehicle,
     opts: &TimingOptions,
 ) -> (Trajectory, Geometry) {
+    let (a, ga) = timed_with(path, world, vehicle, opts, true);
+    if !opts.smooth {
+        return (a, ga);
+    }
+    let (b, gb) = timed_with(path, world, vehicle, opts, false);
+    let solves = ga.qp_solves + gb.qp_solves;
+    let (t, mut g) = if b.duration_s() < a.duration_s() {
+        (b, gb)
+    } else {
+        (a, ga)
+    };
+    g.qp_solves = solves;
+    (t, g)
+}
+
+fn timed_with(
+    path: &Path,
+    world: &World,
+    vehicle: &Vehicle,
+    opts: &TimingOptions,
+    ramps: bool,
+) -> (Trajectory, Geometry) {
     let mut geometry = Geometry::default();
     let checker = ValidityChecker::new(vehicle, world, Margins::uniform(opts.check_margin_m));
     let contact = ValidityChecker::contact(vehicle, world);
     let mut runs = Vec::new();
+    // The curvature the car stands with: straight at the start.
+    let mut kappa_now = 0.0;
     for (k, seg) in path.segments.iter().enumerate() {
         let searched: Vec<Pose> = seg.points.iter().map(|p| p.pose).collect();
         if !opts.smooth {
@@ -107,17 +139,20 @@ pub fn timed(
             &checker,
             &contact,
             opts,
+            (kappa_now, ramps),
             &mut geometry.qp_solves,
         ) {
-            Ok(rows) => {
+            Ok((rows, end_kappa)) => {
                 geometry.runs_smoothed += 1;
                 runs.push((seg.gear, rows));
+                kappa_now = end_kappa;
             }
             Err(why) => {
                 geometry
                     .runs_as_searched
                     .push(format!("run {}: {why}", k + 1));
                 runs.push((seg.gear, searched));
+                kappa_now = seg.points.last().map_or(0.0, |p| p.kappa);
             }
         }
     }
@@ -179,8 +214,9 @@ fn smooth_segment(
     checker: &ValidityChecker,
     contact: &ValidityChecker,
     opts: &TimingOptions,
+    (start_kappa, ramps): (f64, bool),
     solves: &mut usize,
-) -> Result<Vec<Pose>, String> {
+) -> Result<(Vec<Pose>, f64), String> {
     let (reference, ds) = resample(seg, opts.ds_m);
     if reference.len() < MIN_ROWS {
         return Err(format!("{} rows, too short to smooth", reference.len()));
@@ -189,24 +225,56 @@ fn smooth_segment(
         .iter()
         .map(|p| {
             let free = contact.slack(*p).distance_m - opts.check_margin_m;
-            (0.5 * free).clamp(0.0, opts.corridor_max_m)
+            (0.5 * free).clamp(CORRIDOR_FLOOR_M, opts.corridor_max_m)
         })
         .collect();
     let phi_cap = opts.limits.phi_rad * HEADROOM;
     let mut kappa_max = phi_cap.tan() / vehicle.wheelbase;
     let weights = Weights::default();
     let mut last = String::new();
-    let mut ends = Ends::Straight;
+    // Start with the steering the car stands with, end straight; where there is no room
+    // for that, end as searched; then both ends as searched.
+    let ramp = ramps.then_some(StopRamp {
+        accel_mps2: opts.limits.a_mps2 * HEADROOM,
+        v_max_mps: opts.limits.v_mps * HEADROOM,
+        steer_rate_rad_s: opts.limits.omega_rad_s * HEADROOM,
+        wheelbase_m: vehicle.wheelbase,
+    });
+    let mut tries = vec![
+        Ends {
+            start_kappa: Some(start_kappa),
+            end_kappa: Some(0.0),
+            ramp,
+        },
+        Ends {
+            start_kappa: Some(start_kappa),
+            end_kappa: None,
+            ramp,
+        },
+        Ends {
+            start_kappa: Some(start_kappa),
+            end_kappa: Some(0.0),
+            ramp: None,
+        },
+        Ends {
+            start_kappa: Some(start_kappa),
+            end_kappa: None,
+            ramp: None,
+        },
+        Ends::AS_SEARCHED,
+    ]
+    .into_iter()
+    .peekable();
+    let mut ends = tries.next().unwrap_or(Ends::AS_SEARCHED);
     for _ in 0..opts.max_solves {
         *solves += 1;
         let pts = match smooth_run(
             &reference, seg.gear, ds, &corridor, kappa_max, ends, &weights,
         ) {
             Ok(p) => p,
-            // No room to straighten the wheels before the stop: keep the search's ends.
-            Err(SmoothError::Solver(_)) if ends == Ends::Straight => {
-                ends = Ends::AsSearched;
-                last = "no room for straight ends".into();
+            Err(SmoothError::Solver(why)) if tries.peek().is_some() => {
+                ends = tries.next().unwrap_or(Ends::AS_SEARCHED);
+                last = format!("ends {ends:?}: {why}");
                 continue;
             }
             Err(e) => return Err(e.to_string()),
@@ -221,12 +289,19 @@ fn smooth_segment(
             continue;
         }
         match first_contact(&rows, checker, opts.check_step_m) {
-            None => return Ok(rows),
+            None => {
+                let end_kappa = ends
+                    .end_kappa
+                    .unwrap_or(seg.points.last().map_or(0.0, |p| p.kappa));
+                return Ok((rows, end_kappa));
+            }
             Some(i) => {
                 last = format!("contact at row {i}");
                 let lo = i.saturating_sub(15);
                 let hi = (i + 16).min(corridor.len());
-                corridor[lo..hi].iter_mut().for_each(|w| *w *= 0.25);
+                corridor[lo..hi]
+                    .iter_mut()
+                    .for_each(|w| *w = (*w * 0.25).max(0.1 * CORRIDOR_FLOOR_M));
             }
         }
     }
