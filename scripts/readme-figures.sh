@@ -99,7 +99,8 @@ done
 
 for c in 1 2 3; do
   o=$("$bin" tpcap "$tpcap_dir/Case$c.csv" --plant ideal --out "$out/tpcap$c")
-  show "TPCAP case $c" "$(summary "$out/tpcap$c/run.json"); $(echo "$o" | grep '^plan' | sed 's/  */ /g; s/, [0-9.]* ms//')" "autopark tpcap Case$c.csv --plant ideal"
+  sc=$(python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(f'reached {d[\"reached\"]}, {d[\"collision_frames\"]} collision frames, exceeded {len(d[\"exceeded\"])}: {d[\"execution_s\"]:.2f} s, cost {d[\"cost\"]:.1f}, {d[\"gear_changes\"]} gear changes')" "$out/tpcap$c/score.json")
+  show "TPCAP case $c" "$sc; $(echo "$o" | grep '^plan' | sed 's/  */ /g; s/, [0-9.]* ms//')" "autopark tpcap Case$c.csv --plant ideal"
 done
 
 echo

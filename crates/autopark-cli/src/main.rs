@@ -17,6 +17,7 @@ mod report;
 mod run;
 mod tpcap;
 mod tpcap_all;
+mod tpcap_gen;
 mod tpcap_score;
 mod track_bench;
 mod tune;
@@ -58,10 +59,12 @@ enum Command {
     Plan(plan::Args),
     /// Run many randomised variations of a scenario in parallel; write batch.csv, summary.json, distributions.png.
     Batch(batch::Args),
-    /// Solve a TPCAP benchmark case with hybrid A*; write run.json, trajectory.csv, solution.csv.
+    /// Solve a TPCAP case (or --all DIR): hybrid A*, smoothing, timing; write solution.csv, trajectory.csv, score.json, run.json.
     Tpcap(tpcap::Args),
     /// Score a TPCAP solution as the competition does; write score.json.
     TpcapScore(tpcap_score::Args),
+    /// Write seeded random hard cases (tight parallel, perpendicular and angled spaces) as TPCAP files.
+    TpcapGen(tpcap_gen::Args),
     /// Compare steering laws on the same plans and cars; write track_bench.csv, summary.json, tracking.png.
     TrackBench(track_bench::Args),
 }
@@ -93,6 +96,7 @@ fn main() {
         Command::Batch(a) => batch::run(a),
         Command::TrackBench(a) => track_bench::run(a),
         Command::TpcapScore(a) => tpcap_score::run(a),
+        Command::TpcapGen(a) => tpcap_gen::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

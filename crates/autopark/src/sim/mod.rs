@@ -17,6 +17,7 @@ pub mod car;
 mod closed_loop;
 mod events;
 pub mod tpcap;
+pub mod tpcap_gen;
 pub mod tpcap_score;
 pub mod track_bench;
 

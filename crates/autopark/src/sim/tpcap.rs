@@ -333,6 +333,50 @@ fn plan_with_fallbacks(
         .into())
 }
 
+/// A case planned: the search's path and the trajectory made from it (local frame).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Planned {
+    /// The case in the local frame.
+    pub local: LocalProblem,
+    /// The hybrid A* plan.
+    pub plan: HybridPlan,
+    /// The margins the plan kept.
+    pub margins: Margins,
+    /// Searches that failed before the one that succeeded: margins and why.
+    pub failed_attempts: Vec<(Margins, String)>,
+    /// The planned trajectory: the submission.
+    pub trajectory: Trajectory,
+    /// How its geometry was made.
+    pub geometry: Geometry,
+    /// Wall time of smoothing and timing, ms.
+    pub timing_ms: f64,
+}
+
+/// Plans the case: hybrid A* (with the car's steering at
+/// [`crate::planning::timed_path::SEARCH_STEER_FRACTION`] of the limit), then smoothing
+/// and timing under `opts.timing`. This is what TPCAP scores, and what the planning
+/// bench times; [`solve`] also drives it.
+pub fn plan_case(
+    case: &TpcapCase,
+    vehicle: &Vehicle,
+    opts: &SolveOptions,
+) -> Result<Planned, SolveError> {
+    let local = case.local(vehicle, opts.boundary_margin_m)?;
+    let searcher = search_vehicle(vehicle, &opts.timing.limits);
+    let (plan, margins, failed_attempts) = plan_with_fallbacks(&local, &searcher, opts)?;
+    let t1 = std::time::Instant::now();
+    let (trajectory, geometry) = timed(&plan.path, &local.world, vehicle, &opts.timing);
+    Ok(Planned {
+        local,
+        plan,
+        margins,
+        failed_attempts,
+        trajectory,
+        geometry,
+        timing_ms: t1.elapsed().as_secs_f64() * 1e3,
+    })
+}
+
 /// Plans the case with hybrid A* and drives the plan with the two-stage controller
 /// (curvature feed-forward plus fuzzy feedback), checking every step for contact.
 ///
@@ -345,12 +389,15 @@ pub fn solve(
     opts: &SolveOptions,
 ) -> Result<Solved, SolveError> {
     let t0 = std::time::Instant::now();
-    let local = case.local(vehicle, opts.boundary_margin_m)?;
-    let searcher = search_vehicle(vehicle, &opts.timing.limits);
-    let (plan, margins, failed_attempts) = plan_with_fallbacks(&local, &searcher, opts)?;
-    let t1 = std::time::Instant::now();
-    let (trajectory, geometry) = timed(&plan.path, &local.world, vehicle, &opts.timing);
-    let timing_ms = t1.elapsed().as_secs_f64() * 1e3;
+    let Planned {
+        local,
+        plan,
+        margins,
+        failed_attempts,
+        trajectory,
+        geometry,
+        timing_ms,
+    } = plan_case(case, vehicle, opts)?;
     let driven_path = trajectory.to_path(vehicle.wheelbase);
     let mut sim = crate::sim::SimOptions {
         track: TrackOptions::feed_forward(),
