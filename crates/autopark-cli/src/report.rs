@@ -8,7 +8,10 @@
 
 use anyhow::Result;
 use autopark::io::run_record::RunRecord;
+use autopark::model::limits::Limits;
 use autopark::model::scenario::Scenario;
+use autopark::planning::trajectory::Trajectory;
+use autopark::sim::tpcap_score::Score;
 use serde_json::json;
 
 const TEMPLATE: &str = include_str!("assets/report.html");
@@ -34,6 +37,64 @@ pub fn render(sc: &Scenario, r: &RunRecord) -> Result<String> {
             "occupied_at_s": r.spaces.iter().find(|x| x.id == s.id).and_then(|x| x.occupied_at_s),
         })).collect::<Vec<_>>(),
         "run": r,
+    });
+    let blob = serde_json::to_string(&data)?.replace("</", "<\\/");
+    Ok(TEMPLATE.replace("/*RUN_DATA*/null", &blob))
+}
+
+/// Renders the report page for a TPCAP run (local frame): the case's obstacles and goal,
+/// the planned trajectory (the submission, which the page animates) with its speed and
+/// steering over time against the limits, the closed-loop drive beside it, and the score.
+pub fn render_tpcap(
+    r: &RunRecord,
+    traj: &Trajectory,
+    score: &Score,
+    limits: &Limits,
+    origin: [f64; 2],
+) -> Result<String> {
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    let mut grow = |x: f64, y: f64| {
+        lo = [lo[0].min(x), lo[1].min(y)];
+        hi = [hi[0].max(x), hi[1].max(y)];
+    };
+    for o in &r.world.obstacles {
+        for [x, y] in o {
+            grow(*x, *y);
+        }
+    }
+    for p in &traj.points {
+        grow(p.x_m, p.y_m);
+    }
+    for st in &r.steps {
+        grow(st.x, st.y);
+    }
+    let pad = 3.0;
+    let (lo, hi) = ([lo[0] - pad, lo[1] - pad], [hi[0] + pad, hi[1] + pad]);
+    let data = json!({
+        "scenario": r.scenario,
+        "description": format!(
+            "TPCAP case, local frame (origin {:.3}, {:.3} in the case's coordinates); the car plays the planned trajectory, the submission",
+            origin[0], origin[1]
+        ),
+        "bounds": [lo[0], lo[1], hi[0], hi[1]],
+        "drivable": [[lo[0], lo[1]], [hi[0], lo[1]], [hi[0], hi[1]], [lo[0], hi[1]]],
+        "obstacles": r.world.obstacles.iter().enumerate().map(|(i, o)| json!({
+            "name": format!("obstacle {}", i + 1),
+            "kind": "other",
+            "polygon": o,
+        })).collect::<Vec<_>>(),
+        "spaces": r.spaces.iter().map(|s| json!({
+            "id": s.id,
+            "corners": s.corners,
+            "occupied_at_start": false,
+            "occupied_at_s": null,
+        })).collect::<Vec<_>>(),
+        "run": r,
+        "trajectory": {
+            "rows": traj.points.iter().map(|p| [p.t_s, p.x_m, p.y_m, p.theta_rad, p.v_mps, p.steer_rad]).collect::<Vec<_>>(),
+            "limits": limits,
+            "score": score,
+        },
     });
     let blob = serde_json::to_string(&data)?.replace("</", "<\\/");
     Ok(TEMPLATE.replace("/*RUN_DATA*/null", &blob))

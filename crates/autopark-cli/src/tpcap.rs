@@ -4,7 +4,6 @@
 use anyhow::{Context, Result};
 use autopark::collision::Margins;
 use autopark::control::TwoStageController;
-use autopark::io::run_record::Outcome;
 use autopark::sim::tpcap::{solve, tpcap_vehicle, SolveOptions, Solved};
 use autopark::sim::tpcap_score::Score;
 use clap::Parser;
@@ -53,11 +52,19 @@ pub fn run(a: Args) -> Result<()> {
     let Some(path) = &a.case else {
         anyhow::bail!("give a case file or --all DIR");
     };
-    let (solved, _) = solve_one(path, &opts, &a.out)?;
+    let (solved, score) = solve_one(path, &opts, &a.out)?;
     print_summary(&solved, &a.out);
-    // A run that did not park is a failure for scripts, after its files are written.
-    if solved.record.outcome != Outcome::Parked {
-        anyhow::bail!("{}: not parked: {}", path.display(), solved.record.reason);
+    crate::tpcap_score::print_lines(&score);
+    // The submission decides the exit status, after every file is written: reached, no
+    // collision frame, no limit exceeded. The drive is reported, not judged here.
+    if !(score.reached && score.collision_frames == 0 && score.exceeded.is_empty()) {
+        anyhow::bail!(
+            "{}: the trajectory is not clean: reached {}, {} collision frames, {} limits exceeded",
+            path.display(),
+            score.reached,
+            score.collision_frames,
+            score.exceeded.len()
+        );
     }
     Ok(())
 }
@@ -139,6 +146,10 @@ fn write_outputs(
     let rows = autopark::io::tpcap_solution::parse(&text, &sol.display().to_string())?;
     let score = autopark::sim::tpcap_score::score(case, &tpcap_vehicle(), &rows, limits);
     crate::tpcap_score::write(&score, out)?;
+    let html = out.join("report.html");
+    let page =
+        crate::report::render_tpcap(&s.record, &s.trajectory, &score, limits, s.local.origin)?;
+    std::fs::write(&html, page).with_context(|| format!("writing {}", html.display()))?;
     Ok(score)
 }
 
@@ -150,9 +161,12 @@ fn print_summary(s: &Solved, out: &Path) {
         .unwrap_or_default();
     println!("case          {}", r.scenario);
     if r.reason.is_empty() {
-        println!("outcome       {outcome}");
+        println!("drive         {outcome} (closed loop on the plant, not the submission)");
     } else {
-        println!("outcome       {outcome} ({})", r.reason);
+        println!(
+            "drive         {outcome} ({}; closed loop on the plant, not the submission)",
+            r.reason
+        );
     }
     println!(
         "plan          {:.2} m, {} gear runs, {} expansions, {:.1} ms",
@@ -183,7 +197,7 @@ fn print_summary(s: &Solved, out: &Path) {
         "final error   {:.4} m, {:.3} deg",
         r.final_error_m, r.final_error_deg
     );
-    println!("collisions    {}", r.collisions);
+    println!("drive contact {} steps", r.collisions);
     for t in &s.local.thickened {
         println!(
             "note          obstacle {} kept as a thin rectangle ({})",
@@ -192,7 +206,7 @@ fn print_summary(s: &Solved, out: &Path) {
         );
     }
     println!(
-        "wrote         {}/run.json, trajectory.csv, solution.csv (local frame origin {:.3}, {:.3})",
+        "wrote         {}/run.json, trajectory.csv, solution.csv, score.json, report.html (local frame origin {:.3}, {:.3})",
         out.display(),
         s.local.origin[0],
         s.local.origin[1]

@@ -45,6 +45,11 @@ pub fn write(s: &Score, out: &Path) -> Result<()> {
 /// Prints the score.
 pub fn print(case: &TpcapCase, s: &Score) {
     println!("case          {}", case.name);
+    print_lines(s);
+}
+
+/// Prints the score without the case's name.
+pub fn print_lines(s: &Score) {
     println!(
         "terminal      {} ({:.4} m, {:.3} deg; within 0.01 m / 1 deg)",
         if s.reached { "reached" } else { "not reached" },

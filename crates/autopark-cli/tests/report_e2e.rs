@@ -108,3 +108,69 @@ fn demo_report_opens_in_headless_chromium_and_draws_the_car() {
         "screenshot written"
     );
 }
+
+#[test]
+fn tpcap_report_draws_the_trajectory_its_speed_and_steering_and_the_score() {
+    let case = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/benchmarks/tpcap/Case2.csv");
+    if !case.exists() {
+        eprintln!("skipped: no TPCAP case at {}", case.display());
+        return;
+    }
+    let out = std::env::temp_dir().join(format!("autopark-e2e-tpcap-{}", std::process::id()));
+    let status = Command::new(env!("CARGO_BIN_EXE_autopark"))
+        .arg("tpcap")
+        .arg(&case)
+        .args(["--plant", "ideal", "--out"])
+        .arg(&out)
+        .status()
+        .expect("autopark runs");
+    assert!(status.success());
+    let report = out.join("report.html");
+    let html = std::fs::read_to_string(&report).expect("report written");
+    assert!(!html.contains("/*RUN_DATA*/"), "data inlined");
+    let Some(browser) = chromium() else {
+        assert!(
+            std::env::var("CI").is_err(),
+            "CI must have chromium installed"
+        );
+        eprintln!("skipped: no chromium on PATH");
+        return;
+    };
+    let profile = out.join("profile");
+    let dom = Command::new(&browser)
+        .args(browser_args(&profile))
+        .arg("--dump-dom")
+        .arg(format!("file://{}", report.display()))
+        .output()
+        .expect("chromium runs");
+    let dom = String::from_utf8_lossy(&dom.stdout);
+    let status_div = dom
+        .lines()
+        .find(|l| l.contains("id=\"status\""))
+        .unwrap_or_else(|| panic!("status element in the DOM: {}", &dom[..dom.len().min(2000)]));
+    assert!(
+        status_div.contains("data-error=\"\""),
+        "page raised an error: {status_div}"
+    );
+    assert!(
+        status_div.contains("data-car-drawn=\"yes\""),
+        "{status_div}"
+    );
+    assert!(
+        status_div.contains("data-trajectory-drawn=\"yes\""),
+        "{status_div}"
+    );
+    // The score, rendered in the summary: the script holds the labels, not the values.
+    let score: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("score.json")).unwrap()).unwrap();
+    let cost = format!(
+        "<td>TPCAP cost</td><td>{:.1}</td>",
+        score["cost"].as_f64().unwrap()
+    );
+    assert!(dom.contains(&cost), "no rendered {cost}");
+    assert!(
+        dom.contains("<td>limits exceeded</td><td>none</td>"),
+        "no rendered limits row"
+    );
+}

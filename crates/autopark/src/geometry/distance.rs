@@ -1,6 +1,6 @@
 //! Distances: point to segment, segment to segment, rectangle to polygon.
 
-use super::segment::segment_distance;
+use super::segment::point_segment_distance;
 use super::{rect_intersects_polygon, OrientedRect, Polygon};
 
 /// Euclidean distance between the rectangle and the polygon: zero when they overlap.
@@ -18,12 +18,21 @@ pub fn rect_polygon_distance(rect: &OrientedRect, poly: &Polygon) -> f64 {
     if rect_intersects_polygon(rect, poly) {
         return 0.0;
     }
+    // Disjoint: the nearest points of two polygons include a vertex of one of them, so
+    // the vertex-to-edge distances both ways suffice (8 m point-segment distances
+    // instead of 16 m segment-segment ones, each of which is four of them and a crossing
+    // test; the minimum is over the same values).
     let corners = rect.corners();
     let mut best = f64::INFINITY;
+    for (c, d) in poly.edges() {
+        for k in corners {
+            best = best.min(point_segment_distance(k, c, d));
+        }
+    }
     for i in 0..4 {
         let (a, b) = (corners[i], corners[(i + 1) % 4]);
-        for (c, d) in poly.edges() {
-            best = best.min(segment_distance(a, b, c, d));
+        for v in poly.vertices() {
+            best = best.min(point_segment_distance(*v, a, b));
         }
     }
     best
