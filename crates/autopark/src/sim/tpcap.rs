@@ -213,7 +213,15 @@ impl Default for SolveOptions {
         SolveOptions {
             margins: Margins::uniform(0.1),
             boundary_margin_m: 5.0,
-            search: HybridOptions::default(),
+            // Time, not length, is what TPCAP scores: a cusp costs seconds (stop, start,
+            // and often a steering reversal at 0.5 rad/s), a steering change slows the car.
+            // Weighed at 20 m and 4 per unit here (the lot's defaults are 3 m and 0.2):
+            // 19 cases 432.8 s -> 397.5 s.
+            search: HybridOptions {
+                gear_change_cost_m: 20.0,
+                steer_change_cost: 4.0,
+                ..HybridOptions::default()
+            },
             dt_s: 0.05,
             fallback_margins_m: vec![0.05, 0.02],
             fallback_after_expansions: 30_000,
