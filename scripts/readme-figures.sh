@@ -168,6 +168,34 @@ echo "  $ autopark tune scenarios/paper-lot-real-car.toml --plant realistic --po
   --controller "$here/controllers/paper-unoptimised.fll" --out "$out/tune-realistic" | sed 's/^/  /'
 
 echo
+echo "TPCAP: the 200-case hard set, and every case of TPCAP_ALL (a folder of Case*.csv) when set:"
+echo "  $ autopark tpcap-gen --count 200 --seed 1 && autopark tpcap --all out/hard --plant ideal"
+"$bin" tpcap-gen --out "$out/hard" --count 200 --seed 1 > /dev/null
+tpcap_table() { # folder of an --all run -> clean count, execution total, planning median/p95/max
+  python3 - "$1" <<'PY'
+import csv, statistics, sys
+rows = list(csv.DictReader(open(sys.argv[1] + "/tpcap.csv")))
+ok = [r for r in rows if not r["error"]]
+clean = [r for r in ok if r["reached"] == "true" and r["collision_frames"] == "0" and not r["exceeded"]]
+pm = sorted(float(r["planning_ms"]) for r in ok)
+print(f"  {len(clean)} of {len(rows)} clean; execution {sum(float(r['execution_s']) for r in ok):.1f} s over {len(ok)} solved; "
+      f"planning median {statistics.median(pm):.0f} ms, p95 {pm[int(0.95 * len(pm))]:.0f} ms, max {pm[-1]:.0f} ms; "
+      f"{sum(int(r['runs_as_searched']) for r in ok)} runs kept as searched")
+for r in rows:
+    if r["error"]:
+        print(f"  {r['case']}: {r['error']}")
+PY
+}
+"$bin" tpcap --all "$out/hard" --plant ideal --out "$out/hard-solved" > /dev/null 2>&1 || true
+tpcap_table "$out/hard-solved"
+if [ -n "${TPCAP_ALL:-}" ]; then
+  echo "  $ autopark tpcap --all \$TPCAP_ALL --plant ideal"
+  "$bin" tpcap --all "$TPCAP_ALL" --plant ideal --out "$out/tpcap-all" > /dev/null 2>&1 || true
+  tpcap_table "$out/tpcap-all"
+  sed 's/^/  /' "$out/tpcap-all/tpcap.md"
+fi
+
+echo
 echo "Reliability:"
 echo "  $ autopark batch scenarios/paper-lot.toml --runs 10000 --random-start --random-occupancy 0.5 --events-rate 0.3 --plant ideal"
 "$bin" batch "$here/scenarios/paper-lot.toml" --runs 10000 --random-start --random-occupancy 0.5 \

@@ -114,8 +114,8 @@ fn write_outputs(
     let mut w =
         csv::Writer::from_path(&traj).with_context(|| format!("writing {}", traj.display()))?;
     w.write_record(["t", "x", "y", "theta", "v", "phi", "a", "omega", "gear"])?;
-    for r in &s.trajectory.points {
-        let p = s.local.to_case(r.pose());
+    for r in &s.planned.trajectory.points {
+        let p = s.planned.local.to_case(r.pose());
         w.write_record([
             format!("{:.6}", r.t_s),
             format!("{:.6}", p.x),
@@ -147,8 +147,13 @@ fn write_outputs(
     let score = autopark::sim::tpcap_score::score(case, &tpcap_vehicle(), &rows, limits);
     crate::tpcap_score::write(&score, out)?;
     let html = out.join("report.html");
-    let page =
-        crate::report::render_tpcap(&s.record, &s.trajectory, &score, limits, s.local.origin)?;
+    let page = crate::report::render_tpcap(
+        &s.record,
+        &s.planned.trajectory,
+        &score,
+        limits,
+        s.planned.local.origin,
+    )?;
     std::fs::write(&html, page).with_context(|| format!("writing {}", html.display()))?;
     Ok(score)
 }
@@ -170,26 +175,26 @@ fn print_summary(s: &Solved, out: &Path) {
     }
     println!(
         "plan          {:.2} m, {} gear runs, {} expansions, {:.1} ms",
-        s.plan.path.length_m(),
-        s.plan.path.gear_runs(),
-        s.plan.stats.expansions,
-        s.plan.stats.elapsed_ms
+        s.planned.plan.path.length_m(),
+        s.planned.plan.path.gear_runs(),
+        s.planned.plan.stats.expansions,
+        s.planned.plan.stats.elapsed_ms
     );
-    println!("margin        {:.3} m", s.margins.other_m);
-    let g = &s.geometry;
+    println!("margin        {:.3} m", s.planned.margins.other_m);
+    let g = &s.planned.geometry;
     println!(
         "trajectory    {:.2} s, {:.2} m, {} runs smoothed ({} QP solves, {:.1} ms), {} as searched",
-        s.trajectory.duration_s(),
-        s.trajectory.length_m(),
+        s.planned.trajectory.duration_s(),
+        s.planned.trajectory.length_m(),
         g.runs_smoothed,
         g.qp_solves,
-        s.timing_ms,
+        s.planned.timing_ms,
         g.runs_as_searched.len()
     );
     for why in &g.runs_as_searched {
         println!("fallback      {why}: the search's geometry is kept");
     }
-    for (m, why) in &s.failed_attempts {
+    for (m, why) in &s.planned.failed_attempts {
         println!("fallback      margin {:.3} m failed: {why}", m.other_m);
     }
     println!("driven        {:.2} m", r.length_m);
@@ -198,7 +203,7 @@ fn print_summary(s: &Solved, out: &Path) {
         r.final_error_m, r.final_error_deg
     );
     println!("drive contact {} steps", r.collisions);
-    for t in &s.local.thickened {
+    for t in &s.planned.local.thickened {
         println!(
             "note          obstacle {} kept as a thin rectangle ({})",
             t.index + 1,
@@ -208,7 +213,7 @@ fn print_summary(s: &Solved, out: &Path) {
     println!(
         "wrote         {}/run.json, trajectory.csv, solution.csv, score.json, report.html (local frame origin {:.3}, {:.3})",
         out.display(),
-        s.local.origin[0],
-        s.local.origin[1]
+        s.planned.local.origin[0],
+        s.planned.local.origin[1]
     );
 }

@@ -69,9 +69,9 @@ pub fn run(dir: &Path, opts: &SolveOptions, out: &Path) -> Result<()> {
                 terminal_error_m: score.terminal_error_m,
                 collision_frames: score.collision_frames,
                 execution_s: score.execution_s,
-                planning_ms: s.plan.stats.elapsed_ms + s.timing_ms,
-                search_ms: s.plan.stats.elapsed_ms,
-                smoothing_ms: s.timing_ms,
+                planning_ms: s.planned.plan.stats.elapsed_ms + s.planned.timing_ms,
+                search_ms: s.planned.plan.stats.elapsed_ms,
+                smoothing_ms: s.planned.timing_ms,
                 cost: score.cost,
                 gear_changes: score.gear_changes,
                 exceeded: score
@@ -80,7 +80,7 @@ pub fn run(dir: &Path, opts: &SolveOptions, out: &Path) -> Result<()> {
                     .map(|e| format!("{} +{:.1}%", e.quantity, e.over_pct))
                     .collect::<Vec<_>>()
                     .join(" "),
-                runs_as_searched: s.geometry.runs_as_searched.len(),
+                runs_as_searched: s.planned.geometry.runs_as_searched.len(),
                 error: String::new(),
             },
             Err(e) => Row {

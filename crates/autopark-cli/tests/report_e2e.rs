@@ -37,6 +37,32 @@ fn browser_args(profile: &std::path::Path) -> Vec<String> {
     .collect()
 }
 
+/// The page's DOM after its script ran, and its `#status` line, which must report no
+/// error and a drawn car.
+fn rendered(browser: &std::path::Path, profile: &std::path::Path, url: &str) -> (String, String) {
+    let dom = Command::new(browser)
+        .args(browser_args(profile))
+        .arg("--dump-dom")
+        .arg(url)
+        .output()
+        .expect("chromium runs");
+    let dom = String::from_utf8_lossy(&dom.stdout).to_string();
+    let status_div = dom
+        .lines()
+        .find(|l| l.contains("id=\"status\""))
+        .unwrap_or_else(|| panic!("status element in the DOM: {}", &dom[..dom.len().min(2000)]))
+        .to_string();
+    assert!(
+        status_div.contains("data-error=\"\""),
+        "page raised an error: {status_div}"
+    );
+    assert!(
+        status_div.contains("data-car-drawn=\"yes\""),
+        "car not drawn: {status_div}"
+    );
+    (dom, status_div)
+}
+
 #[test]
 fn demo_report_opens_in_headless_chromium_and_draws_the_car() {
     let out = std::env::temp_dir().join(format!("autopark-e2e-{}", std::process::id()));
@@ -65,25 +91,7 @@ fn demo_report_opens_in_headless_chromium_and_draws_the_car() {
     };
     let url = format!("file://{}", report.display());
     let profile = out.join("profile");
-    let dom = Command::new(&browser)
-        .args(browser_args(&profile))
-        .arg("--dump-dom")
-        .arg(&url)
-        .output()
-        .expect("chromium runs");
-    let dom = String::from_utf8_lossy(&dom.stdout);
-    let status_div = dom
-        .lines()
-        .find(|l| l.contains("id=\"status\""))
-        .unwrap_or_else(|| panic!("status element in the DOM: {}", &dom[..dom.len().min(2000)]));
-    assert!(
-        status_div.contains("data-error=\"\""),
-        "page raised an error: {status_div}"
-    );
-    assert!(
-        status_div.contains("data-car-drawn=\"yes\""),
-        "car not drawn: {status_div}"
-    );
+    let (dom, status_div) = rendered(&browser, &profile, &url);
     assert!(status_div.contains("drew car at t ="), "{status_div}");
     // The summary shows the safety guard's stops (incidents, not safety), rendered: the
     // script's own text has the label but not a count after it.
@@ -138,25 +146,7 @@ fn tpcap_report_draws_the_trajectory_its_speed_and_steering_and_the_score() {
         return;
     };
     let profile = out.join("profile");
-    let dom = Command::new(&browser)
-        .args(browser_args(&profile))
-        .arg("--dump-dom")
-        .arg(format!("file://{}", report.display()))
-        .output()
-        .expect("chromium runs");
-    let dom = String::from_utf8_lossy(&dom.stdout);
-    let status_div = dom
-        .lines()
-        .find(|l| l.contains("id=\"status\""))
-        .unwrap_or_else(|| panic!("status element in the DOM: {}", &dom[..dom.len().min(2000)]));
-    assert!(
-        status_div.contains("data-error=\"\""),
-        "page raised an error: {status_div}"
-    );
-    assert!(
-        status_div.contains("data-car-drawn=\"yes\""),
-        "{status_div}"
-    );
+    let (dom, status_div) = rendered(&browser, &profile, &format!("file://{}", report.display()));
     assert!(
         status_div.contains("data-trajectory-drawn=\"yes\""),
         "{status_div}"

@@ -6,6 +6,8 @@
 //! Every test runs paper-lot, whose caches are built once for the file (they do not
 //! depend on the events or the faults: occupancy is the same in every test).
 
+mod common;
+
 use autopark::collision::Margins;
 use autopark::collision::{Obstacle, ObstacleId, ObstacleKind, World};
 use autopark::control::TwoStageController;
@@ -22,13 +24,7 @@ use glam::DVec2;
 use std::sync::OnceLock;
 
 fn lot() -> Scenario {
-    let path =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-lot.toml");
-    autopark::io::scenario_toml::parse(
-        &std::fs::read_to_string(&path).expect("readable scenario file"),
-        &path.display().to_string(),
-    )
-    .expect("shipped scenario")
+    common::paper_lot()
 }
 
 fn caches() -> Vec<SpaceCache> {

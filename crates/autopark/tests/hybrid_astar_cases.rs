@@ -50,9 +50,9 @@ fn assert_parks(c: &TpcapCase, opts: &SolveOptions) -> Solved {
         Ok(s) => s,
         Err(e) => panic!("{}: {e}: {:?}", c.name, std::error::Error::source(&e)),
     };
-    let path = &s.plan.path;
+    let path = &s.planned.plan.path;
     assert!(
-        ValidityChecker::new(&car, &s.local.world, s.margins)
+        ValidityChecker::new(&car, &s.planned.local.world, s.planned.margins)
             .check_path(path)
             .is_ok(),
         "{}: plan breaks the margins",
@@ -60,11 +60,11 @@ fn assert_parks(c: &TpcapCase, opts: &SolveOptions) -> Solved {
     );
     let end = path.end().expect("non-empty plan");
     assert!(
-        (end.position() - s.local.goal.position()).length() < 1e-6
-            && autopark::model::angle::heading_error(end.theta, s.local.goal.theta) < 1e-6,
+        (end.position() - s.planned.local.goal.position()).length() < 1e-6
+            && autopark::model::angle::heading_error(end.theta, s.planned.local.goal.theta) < 1e-6,
         "{}: plan ends at {end:?}, goal {:?}",
         c.name,
-        s.local.goal
+        s.planned.local.goal
     );
     assert!(
         path.max_abs_kappa() <= 0.75f64.tan() / 2.8 + 1e-9,
@@ -85,8 +85,8 @@ fn assert_parks(c: &TpcapCase, opts: &SolveOptions) -> Solved {
         c.name,
         path.length_m(),
         path.gear_runs(),
-        s.plan.stats.expansions,
-        s.plan.stats.elapsed_ms,
+        s.planned.plan.stats.expansions,
+        s.planned.plan.stats.elapsed_ms,
         s.record.final_error_m
     );
     s
@@ -152,7 +152,7 @@ fn parallel_space_only_0_6_m_longer_than_the_car() {
     };
     let s = assert_parks(&c, &opts);
     assert!(
-        s.plan.path.gear_runs() >= 4,
+        s.planned.plan.path.gear_runs() >= 4,
         "a space this short needs several moves"
     );
 }
@@ -180,7 +180,7 @@ fn start_facing_away_from_a_60_degree_bay() {
         &angled(60.0, Pose::new(6.0, 3.5, 0.0)),
         &SolveOptions::default(),
     );
-    assert!(s.plan.path.gear_runs() >= 2);
+    assert!(s.planned.plan.path.gear_runs() >= 2);
 }
 
 #[test]
@@ -207,7 +207,7 @@ fn non_convex_garage() {
         vec![u, aabb(-15.0, 7.5, 15.0, 8.5)],
     );
     let s = assert_parks(&c, &SolveOptions::default());
-    assert!(!s.local.world.obstacles[0].polygon.is_convex());
+    assert!(!s.planned.local.world.obstacles[0].polygon.is_convex());
 }
 
 #[test]
@@ -266,7 +266,7 @@ fn coordinates_near_1e9_give_the_plan_of_the_local_case() {
     // difference). The searches need not agree bit for bit: a pose on a cell border
     // may fall either way.
     let tol = 2.5e-7;
-    let (la, lb) = (&a.local, &b.local);
+    let (la, lb) = (&a.planned.local, &b.planned.local);
     assert!((la.start.x - lb.start.x).abs() < tol && (la.start.y - lb.start.y).abs() < tol);
     assert!((la.start.theta - lb.start.theta).abs() < 1e-12);
     for (oa, ob) in la.world.obstacles.iter().zip(&lb.world.obstacles) {
@@ -274,7 +274,10 @@ fn coordinates_near_1e9_give_the_plan_of_the_local_case() {
             assert!((*va - *vb).length() < tol, "{va} vs {vb}");
         }
     }
-    let (pa, pb) = (a.plan.path.length_m(), b.plan.path.length_m());
+    let (pa, pb) = (
+        a.planned.plan.path.length_m(),
+        b.planned.plan.path.length_m(),
+    );
     println!("plan lengths: local {pa:.4} m, far {pb:.4} m");
     let rows = b.solution_rows();
     let last = rows.last().expect("rows");
@@ -287,9 +290,9 @@ fn a_space_too_tight_for_the_margin_falls_back_to_a_smaller_one() {
     // The 0.6 m space again with the default options: 0.1 m fails within the first
     // search's 30 000 expansions, 0.05 m parks.
     let s = assert_parks(&parallel(0.6, 0.4), &SolveOptions::default());
-    assert_eq!(s.margins, Margins::uniform(0.05));
-    assert_eq!(s.failed_attempts.len(), 1);
-    assert_eq!(s.failed_attempts[0].0, Margins::uniform(0.1));
+    assert_eq!(s.planned.margins, Margins::uniform(0.05));
+    assert_eq!(s.planned.failed_attempts.len(), 1);
+    assert_eq!(s.planned.failed_attempts[0].0, Margins::uniform(0.1));
 }
 
 #[test]
@@ -305,6 +308,10 @@ fn a_start_closer_than_the_margin_caps_it_at_half_the_clearance() {
         vec![aabb(-2.0, left, 4.0, left + 1.0)],
     );
     let s = assert_parks(&c, &SolveOptions::default());
-    assert!((s.margins.other_m - 0.02).abs() < 1e-9, "{:?}", s.margins);
-    assert!(s.failed_attempts.is_empty());
+    assert!(
+        (s.planned.margins.other_m - 0.02).abs() < 1e-9,
+        "{:?}",
+        s.planned.margins
+    );
+    assert!(s.planned.failed_attempts.is_empty());
 }

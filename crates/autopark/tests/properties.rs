@@ -10,6 +10,8 @@
 //!
 //! The SAT footprint test against parry2d-f64 lives in tests/geometry_oracle.rs.
 
+mod common;
+
 use autopark::collision::{Margins, ValidityChecker};
 use autopark::kernel::routes::KernelRoutes;
 use autopark::kernel::Kernel;
@@ -28,15 +30,7 @@ use std::sync::OnceLock;
 
 fn lot() -> &'static Scenario {
     static S: OnceLock<Scenario> = OnceLock::new();
-    S.get_or_init(|| {
-        let path =
-            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-lot.toml");
-        autopark::io::scenario_toml::parse(
-            &std::fs::read_to_string(&path).expect("readable scenario file"),
-            &path.display().to_string(),
-        )
-        .expect("shipped scenario")
-    })
+    S.get_or_init(common::paper_lot)
 }
 
 fn caches() -> &'static [SpaceCache] {

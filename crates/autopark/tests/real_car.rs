@@ -11,19 +11,16 @@
 //! silenced. The README's closed-loop table (paper-lot-real-car, 200 runs with events):
 //! 0 runs with contact against 15.
 
+mod common;
+
 use autopark::control::{SteeringLaw, TwoStageController};
 use autopark::model::plant::PlantParams;
 use autopark::model::scenario::Scenario;
 use autopark::sim::batch::{run_batch, BatchConfig, BatchRow};
 
+/// The shipped lot with the 0.2 curvature reserve the realistic car is driven with.
 fn lot() -> Scenario {
-    let path =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-lot.toml");
-    let mut sc = autopark::io::scenario_toml::parse(
-        &std::fs::read_to_string(&path).expect("readable scenario file"),
-        &path.display().to_string(),
-    )
-    .expect("shipped scenario");
+    let mut sc = common::paper_lot();
     sc.set_curvature_reserve(0.2);
     sc
 }

@@ -59,18 +59,20 @@ fn shipped_cases_park_without_contact() {
             Ok(s) => s,
             Err(e) => panic!("Case{n}: {e}: {:?}", std::error::Error::source(&e)),
         };
-        let path = &s.plan.path;
-        assert!(ValidityChecker::new(&car, &s.local.world, opts.margins)
-            .check_path(path)
-            .is_ok());
+        let path = &s.planned.plan.path;
+        assert!(
+            ValidityChecker::new(&car, &s.planned.local.world, opts.margins)
+                .check_path(path)
+                .is_ok()
+        );
         assert!(path.max_abs_kappa() <= kappa_max + 1e-12, "Case{n}");
         let end = path.end().expect("plan");
-        assert!((end.position() - s.local.goal.position()).length() < 1e-6);
+        assert!((end.position() - s.planned.local.goal.position()).length() < 1e-6);
         let contacts = s
             .track
             .steps()
             .filter(|st| {
-                ValidityChecker::new(&car, &s.local.world, Margins::ZERO)
+                ValidityChecker::new(&car, &s.planned.local.world, Margins::ZERO)
                     .check_pose(st.pose)
                     .is_err()
             })
@@ -78,8 +80,8 @@ fn shipped_cases_park_without_contact() {
         assert_eq!(contacts, 0, "Case{n}");
         assert_eq!(s.contacts, 0);
         let fin = s.track.final_pose;
-        let goal = s.local.to_case(s.local.goal);
-        let fin_case = s.local.to_case(fin);
+        let goal = s.planned.local.to_case(s.planned.local.goal);
+        let fin_case = s.planned.local.to_case(fin);
         let d = (fin_case.position() - glam::DVec2::new(case.goal.x, case.goal.y)).length();
         let h = autopark::model::angle::heading_error(fin.theta, goal.theta).to_degrees();
         assert!(d < 0.1 && h < 2.0, "Case{n}: {d:.4} m {h:.3} deg");
@@ -101,13 +103,14 @@ fn shipped_cases_park_without_contact() {
         assert_eq!(score.collision_frames, 0, "Case{n}");
         assert!(score.exceeded.is_empty(), "Case{n}: {:?}", score.exceeded);
         assert!(
-            s.geometry.runs_as_searched.is_empty(),
+            s.planned.geometry.runs_as_searched.is_empty(),
             "Case{n}: {:?}",
-            s.geometry
+            s.planned.geometry
         );
         // No faster than the limits allow: each run at least the time of its length
         // at 1 m/s^2 from rest to rest (2 sqrt(L / a)).
         let bound: f64 = s
+            .planned
             .trajectory
             .to_path(car.wheelbase)
             .segments
@@ -127,8 +130,8 @@ fn shipped_cases_park_without_contact() {
             "Case{n}: plan {:.2} m, {} gear runs, {} expansions, {:.1} ms; final {:.4} m {:.3} deg",
             path.length_m(),
             path.gear_runs(),
-            s.plan.stats.expansions,
-            s.plan.stats.elapsed_ms,
+            s.planned.plan.stats.expansions,
+            s.planned.plan.stats.elapsed_ms,
             d,
             h
         );
@@ -175,9 +178,9 @@ fn runs_turning_more_than_half_a_circle_are_driven() {
             .map(|w| (w[1].pose.position() - w[0].pose.position()).length())
             .sum();
         assert!(
-            driven < 1.5 * s.plan.path.length_m() + 2.0,
+            driven < 1.5 * s.planned.plan.path.length_m() + 2.0,
             "{name}: drove {driven:.1} m for a {:.1} m plan",
-            s.plan.path.length_m()
+            s.planned.plan.path.length_m()
         );
     }
 }

@@ -1,18 +1,15 @@
 //! The steering-law bench: the same plans driven by each law on the same car.
 
+mod common;
+
 use autopark::control::{SteeringLaw, TwoStageController};
 use autopark::model::plant::PlantParams;
 use autopark::model::scenario::Scenario;
 use autopark::sim::track_bench::{run_bench, summarise_bench, BenchConfig, LawSummary};
 
+/// The shipped lot with the 0.2 curvature reserve the realistic car is driven with.
 fn lot() -> Scenario {
-    let path =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-lot.toml");
-    let mut sc = autopark::io::scenario_toml::parse(
-        &std::fs::read_to_string(&path).expect("readable scenario file"),
-        &path.display().to_string(),
-    )
-    .expect("shipped scenario");
+    let mut sc = common::paper_lot();
     sc.set_curvature_reserve(0.2);
     sc
 }

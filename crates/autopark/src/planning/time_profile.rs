@@ -78,19 +78,24 @@ pub fn time_runs(
     for k in (0..iv.len()).rev() {
         u[k] = u[k].min((u[k + 1] * u[k + 1] + 2.0 * a_max * iv[k].ds).sqrt());
     }
-    // Interval durations: exact for constant acceleration between the rows; an interval
-    // between two stops (a run of one interval) accelerates then brakes.
+    // Interval durations: exact for constant acceleration between the rows, which the
+    // caps above keep at least `jump / omega` (the `max` only absorbs rounding, 2e-16
+    // relative on the TPCAP cases). An interval between two stops (a run of one
+    // interval, e.g. a short move of an escape) has no speed at its rows: it accelerates
+    // then brakes, and lasts at least as long as its steering change needs.
     let dt: Vec<f64> = iv
         .iter()
         .enumerate()
         .map(|(k, it)| {
             let sum = u[k] + u[k + 1];
-            let d = if sum > 1e-12 {
-                2.0 * it.ds / sum
+            let need = jump_at(&iv, k) / om_max;
+            if sum > 1e-12 {
+                let d = 2.0 * it.ds / sum;
+                debug_assert!(d >= need * (1.0 - 1e-9), "interval {k}: {d} < {need}");
+                d.max(need)
             } else {
-                2.0 * (it.ds / a_max).sqrt()
-            };
-            d.max(jump_at(&iv, k) / om_max)
+                (2.0 * (it.ds / a_max).sqrt()).max(need)
+            }
         })
         .collect();
     rows(&poses, &iv, &u, &dt)
@@ -104,6 +109,17 @@ fn jump_at(iv: &[Interval], k: usize) -> f64 {
         .map_or(iv[k].phi, |j| iv[k].phi - iv[j].phi);
     let after = iv.get(k + 1).map_or(iv[k].phi, |n| n.phi - iv[k].phi);
     before.abs().max(after.abs())
+}
+
+/// The steering a bicycle of wheelbase `wheelbase_m` holds to drive from `a` to `b` in
+/// `gear`: `atan(l dtheta / ds)`, the evaluator's reading of two rows (0 for rows at the
+/// same place).
+pub fn steer_between(a: Pose, b: Pose, gear: Gear, wheelbase_m: f64) -> f64 {
+    let ds = (b.position() - a.position()).length();
+    if ds <= SAME_M {
+        return 0.0;
+    }
+    (wheelbase_m * wrap_pi(b.theta - a.theta) / (gear.sign() * ds)).atan()
 }
 
 /// The distinct rows of all runs and the intervals between them, headings unwrapped.
@@ -122,8 +138,7 @@ fn intervals(runs: &[(Gear, Vec<Pose>)], wheelbase_m: f64) -> (Vec<Pose>, Vec<In
                 continue;
             }
             let theta = last.theta + wrap_pi(p.theta - last.theta);
-            let dth = theta - last.theta;
-            let phi = (wheelbase_m * dth / (gear.sign() * ds)).atan();
+            let phi = steer_between(last, *p, *gear, wheelbase_m);
             poses.push(Pose::new(p.x, p.y, theta));
             iv.push(Interval {
                 ds,

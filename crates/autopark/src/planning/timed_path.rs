@@ -11,7 +11,7 @@
 //! every limit, since the search's own steering stays inside them.
 
 use super::smoother::{headings, smooth_run, Ends, SmoothError, StopRamp, Weights, MIN_ROWS};
-use super::time_profile::{time_runs, HEADROOM};
+use super::time_profile::{steer_between, time_runs, HEADROOM};
 use super::trajectory::Trajectory;
 use crate::collision::ValidityChecker;
 use crate::model::angle::wrap_pi;
@@ -197,12 +197,9 @@ pub fn first_contact(rows: &[Pose], checker: &ValidityChecker, step_m: f64) -> O
 fn worst_steer(rows: &[Pose], gear: Gear, wheelbase: f64) -> (f64, usize) {
     let mut worst = (0.0, 0);
     for (i, w) in rows.windows(2).enumerate() {
-        let ds = (w[1].position() - w[0].position()).length();
-        if ds > 1e-9 {
-            let phi = (wheelbase * wrap_pi(w[1].theta - w[0].theta) / (gear.sign() * ds)).atan();
-            if phi.abs() > worst.0 {
-                worst = (phi.abs(), i);
-            }
+        let phi = steer_between(w[0], w[1], gear, wheelbase).abs();
+        if phi > worst.0 {
+            worst = (phi, i);
         }
     }
     worst

@@ -235,24 +235,12 @@ impl Default for SolveOptions {
 /// A solved case: the local problem, the plan, the driven run and its record.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Solved {
-    /// The case in the local frame.
-    pub local: LocalProblem,
-    /// The hybrid A* plan (local frame).
-    pub plan: HybridPlan,
-    /// The planned trajectory (local frame): the submission.
-    pub trajectory: Trajectory,
-    /// How its geometry was made (smoothed runs, runs kept as searched).
-    pub geometry: Geometry,
-    /// Wall time of smoothing and timing, ms.
-    pub timing_ms: f64,
+    /// The case as planned: local problem, search plan, trajectory (the submission).
+    pub planned: Planned,
     /// The driven run (local frame).
     pub track: TrackRun,
     /// Driven steps whose footprint touches an obstacle or leaves the area (no margin).
     pub contacts: usize,
-    /// The margins the plan kept (see [`solve`]).
-    pub margins: Margins,
-    /// Searches that failed before the one that succeeded: margins and why.
-    pub failed_attempts: Vec<(Margins, String)>,
     /// The whole run as `run.json` holds it (local frame).
     pub record: RunRecord,
 }
@@ -261,11 +249,12 @@ impl Solved {
     /// The planned trajectory in the case's coordinates, as the competition's solution
     /// rows `(t, x, y, theta)`, heading continuous.
     pub fn solution_rows(&self) -> Vec<[f64; 4]> {
-        self.trajectory
+        self.planned
+            .trajectory
             .points
             .iter()
             .map(|r| {
-                let p = self.local.to_case(r.pose());
+                let p = self.planned.local.to_case(r.pose());
                 [r.t_s, p.x, p.y, r.theta_rad]
             })
             .collect()
@@ -397,16 +386,9 @@ pub fn solve(
     opts: &SolveOptions,
 ) -> Result<Solved, SolveError> {
     let t0 = std::time::Instant::now();
-    let Planned {
-        local,
-        plan,
-        margins,
-        failed_attempts,
-        trajectory,
-        geometry,
-        timing_ms,
-    } = plan_case(case, vehicle, opts)?;
-    let driven_path = trajectory.to_path(vehicle.wheelbase);
+    let planned = plan_case(case, vehicle, opts)?;
+    let (local, plan) = (&planned.local, &planned.plan);
+    let driven_path = planned.trajectory.to_path(vehicle.wheelbase);
     let mut sim = crate::sim::SimOptions {
         track: TrackOptions::feed_forward(),
         max_time_s: f64::INFINITY,
@@ -520,15 +502,9 @@ pub fn solve(
         wall_ms: t0.elapsed().as_secs_f64() * 1e3,
     };
     Ok(Solved {
-        local,
-        plan,
-        trajectory,
-        geometry,
-        timing_ms,
+        planned,
         track,
         contacts,
-        margins,
-        failed_attempts,
         record,
     })
 }
