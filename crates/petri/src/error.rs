@@ -138,3 +138,39 @@ pub enum SearchError {
     #[error("the bound on markings must be at least 1 (got 0)")]
     ZeroBound,
 }
+
+/// Why a structural analysis (invariants, siphons, Commoner's condition) could
+/// not give an answer.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum AnalysisError {
+    /// The Farkas algorithm can need exponentially many intermediate rows; past
+    /// the bound it stops rather than exhaust memory, naming the bound so the
+    /// caller can raise it deliberately.
+    #[error("Farkas algorithm for {what}: more than {bound} rows after eliminating '{column}' (raise the bound to go on)")]
+    TooManyRows {
+        /// `"P-invariants"` or `"T-invariants"`.
+        what: &'static str,
+        /// The bound on rows that was exceeded.
+        bound: usize,
+        /// Id of the place or transition whose column was being eliminated.
+        column: String,
+    },
+    /// Intermediate coefficients are integers; one did not fit in an `i64`.
+    #[error("Farkas algorithm for {what}: an intermediate coefficient overflowed i64 while eliminating '{column}'")]
+    Overflow {
+        /// `"P-invariants"` or `"T-invariants"`.
+        what: &'static str,
+        /// Id of the place or transition whose column was being eliminated.
+        column: String,
+    },
+    /// A marking or a weight vector of the wrong length for the net.
+    #[error("{what} has {found} entries but the net has {expected}")]
+    Size {
+        /// What was passed (`"marking"`, `"invariant"`).
+        what: &'static str,
+        /// Entries the net needs.
+        expected: usize,
+        /// Entries given.
+        found: usize,
+    },
+}

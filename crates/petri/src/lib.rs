@@ -9,6 +9,34 @@
 //! markings; deadlocks, bounds and dead transitions; PNML (ISO/IEC 15909-2) import
 //! and export; Graphviz DOT export.
 //!
+//! Structural analysis, which needs no state space and so scales where the
+//! reachability graph does not:
+//!
+//! * [`Net::p_invariants`] / [`Net::t_invariants`] (module `invariants`): the
+//!   minimal-support semiflows by the Farkas algorithm (Martinez-Silva pruning),
+//!   bounded by [`DEFAULT_MAX_ROWS`] intermediate rows
+//!   ([`AnalysisError::TooManyRows`] past it); [`Net::is_covered_by_p_invariants`]
+//!   (structural boundedness), [`Net::is_covered_by_t_invariants`]
+//!   (consistency), [`Net::violated_p_invariants`] and
+//!   [`Net::satisfies_p_invariants`] (a marking breaking `y . M = y . M0` is
+//!   unreachable).
+//! * [`Net::is_siphon`], [`Net::is_trap`], [`Net::max_siphon_in`],
+//!   [`Net::max_trap_in`] (fixed-point deletion), [`Net::minimal_siphons`] and
+//!   [`Net::minimal_traps`] (bounded by [`DEFAULT_MAX_SIPHON_NODES`] search
+//!   nodes; a [`Finding`] says whether the list is complete) (module `siphons`).
+//! * [`Net::commoner`] (module `commoner`): Commoner's condition, every minimal
+//!   siphon contains a trap marked at M0, with the failing siphon as
+//!   counterexample and a [`CommonerVerdict`] that says what it proves: liveness
+//!   for extended free-choice nets, deadlock-freedom for ordinary ones, nothing
+//!   when it fails outside free choice; [`Net::is_ordinary`],
+//!   [`Net::is_free_choice`], [`Net::is_extended_free_choice`].
+//!   [`Net::with_complementary_places`] (module `complement`) turns capacities
+//!   into ordinary places first, so that these results apply to capacity nets.
+//! * [`Net::deadlock_report`] (module `deadlock_report`): a bounded search that
+//!   answers "no deadlock in the complete graph", "deadlock" with the firing
+//!   sequence from M0 to the dead marking ([`DeadlockTrace`]), or "bound
+//!   reached, none dead so far".
+//!
 //! ```
 //! use petri::Net;
 //! // Mutual exclusion: two processes share one lock.
@@ -38,22 +66,31 @@
 #![warn(missing_docs)]
 
 mod analysis;
+mod commoner;
+mod complement;
+mod deadlock_report;
 mod dot;
 mod error;
 mod finding;
 mod firing;
+mod invariants;
 mod marking;
 mod matrix;
 mod net;
 mod pnml;
 mod reachability;
 mod sequences;
+mod siphons;
 
-pub use error::{FireError, NetError, SearchError};
+pub use commoner::{CommonerReport, CommonerVerdict};
+pub use deadlock_report::{DeadlockReport, DeadlockTrace};
+pub use error::{AnalysisError, FireError, NetError, SearchError};
 pub use finding::Finding;
+pub use invariants::{Invariant, DEFAULT_MAX_ROWS};
 pub use marking::Marking;
 pub use matrix::Matrix;
 pub use net::{Arc, ArcDirection, Net, Place, PlaceId, Transition, TransitionId};
 pub use pnml::PnmlError;
 pub use reachability::{Edge, ReachabilityGraph};
 pub use sequences::FiringSequence;
+pub use siphons::DEFAULT_MAX_SIPHON_NODES;

@@ -69,3 +69,94 @@ pub fn producer_consumer() -> Net {
     net.add_arc_out(consume, cr, 1).unwrap();
     net
 }
+
+/// A token going round `n` places: p0 (1 token) -t0-> p1 -t1-> ... -> p0.
+pub fn cycle_net(n: usize) -> Net {
+    let mut net = Net::new();
+    let places: Vec<PlaceId> = (0..n)
+        .map(|i| net.add_place(&format!("p{i}"), u32::from(i == 0)).unwrap())
+        .collect();
+    for i in 0..n {
+        let t = net.add_transition(&format!("t{i}")).unwrap();
+        net.add_arc_in(places[i], t, 1).unwrap();
+        net.add_arc_out(t, places[(i + 1) % n], 1).unwrap();
+    }
+    net
+}
+
+/// Two processes taking two locks in opposite order (the textbook deadlock).
+/// Places a0(1) a1 a2 b0(1) b1 b2 l1(1) l2(1); transitions
+/// tA1: a0 + l1 -> a1, tA2: a1 + l2 -> a2, tA3: a2 -> a0 + l1 + l2,
+/// tB1: b0 + l2 -> b1, tB2: b1 + l1 -> b2, tB3: b2 -> b0 + l1 + l2.
+pub fn two_locks() -> Net {
+    let mut net = Net::new();
+    let ids = ["a0", "a1", "a2", "b0", "b1", "b2", "l1", "l2"];
+    let marked = ["a0", "b0", "l1", "l2"];
+    for id in ids {
+        net.add_place(id, u32::from(marked.contains(&id))).unwrap();
+    }
+    let p = |net: &Net, id: &str| net.place_id(id).unwrap();
+    let spec: [(&str, &[&str], &[&str]); 6] = [
+        ("tA1", &["a0", "l1"], &["a1"]),
+        ("tA2", &["a1", "l2"], &["a2"]),
+        ("tA3", &["a2"], &["a0", "l1", "l2"]),
+        ("tB1", &["b0", "l2"], &["b1"]),
+        ("tB2", &["b1", "l1"], &["b2"]),
+        ("tB3", &["b2"], &["b0", "l1", "l2"]),
+    ];
+    for (t, ins, outs) in spec {
+        let t = net.add_transition(t).unwrap();
+        for i in ins {
+            let q = p(&net, i);
+            net.add_arc_in(q, t, 1).unwrap();
+        }
+        for o in outs {
+            let q = p(&net, o);
+            net.add_arc_out(t, q, 1).unwrap();
+        }
+    }
+    net
+}
+
+/// Not free-choice, Commoner fails, yet no deadlock: one token goes round
+/// a(1) -t-> b -u-> a, and w: a + b -> c would need both at once, which the
+/// P-invariant a + b + 2c = 1 never allows. {a, b} is a siphon whose largest trap
+/// is empty (w takes from it and puts into c).
+pub fn guarded_cycle() -> Net {
+    let mut net = Net::new();
+    let a = net.add_place("a", 1).unwrap();
+    let b = net.add_place("b", 0).unwrap();
+    let c = net.add_place("c", 0).unwrap();
+    let t = net.add_transition("t").unwrap();
+    let u = net.add_transition("u").unwrap();
+    let w = net.add_transition("w").unwrap();
+    net.add_arc_in(a, t, 1).unwrap();
+    net.add_arc_out(t, b, 1).unwrap();
+    net.add_arc_in(b, u, 1).unwrap();
+    net.add_arc_out(u, a, 1).unwrap();
+    net.add_arc_in(a, w, 1).unwrap();
+    net.add_arc_in(b, w, 1).unwrap();
+    net.add_arc_out(w, c, 1).unwrap();
+    net
+}
+
+/// The paper's 3 x 3 demonstrative net (car in P8, one free space), as written
+/// by `autopark net --demo-case` into tests/data/paper-3x3.pnml.
+pub fn paper_3x3() -> Net {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/paper-3x3.pnml");
+    let xml = std::fs::read_to_string(path).unwrap();
+    Net::from_pnml(&xml).unwrap()
+}
+
+/// Every net the structural tests use, by name (the cross-check script reads
+/// them as PNML through `examples/structure.rs --dump`).
+pub fn structural_nets() -> Vec<(&'static str, Net)> {
+    vec![
+        ("mutex", mutex_net()),
+        ("producer-consumer", producer_consumer()),
+        ("cycle3", cycle_net(3)),
+        ("two-locks", two_locks()),
+        ("guarded-cycle", guarded_cycle()),
+        ("paper-3x3", paper_3x3()),
+    ]
+}
