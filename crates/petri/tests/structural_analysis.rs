@@ -327,6 +327,37 @@ fn weights_and_empty_nets_get_no_proof() {
 }
 
 #[test]
+fn deadlock_report_gives_the_shortest_trace() {
+    // p(1) -a-> q (dead) or p -b-> r -c-> s (dead): BFS finds M0, q, r, s, so two
+    // dead markings and the shortest trace is `a` alone.
+    let mut net = Net::new();
+    let [p, q, r, s] =
+        ["p", "q", "r", "s"].map(|id| net.add_place(id, u32::from(id == "p")).unwrap());
+    for (id, from, to) in [("a", p, q), ("b", p, r), ("c", r, s)] {
+        let t = net.add_transition(id).unwrap();
+        net.add_arc_in(from, t, 1).unwrap();
+        net.add_arc_out(t, to, 1).unwrap();
+    }
+    let DeadlockReport::Deadlock {
+        trace,
+        dead_markings,
+        ..
+    } = net.deadlock_report(10).unwrap()
+    else {
+        panic!("q and s are dead");
+    };
+    assert_eq!(trace.labels, vec!["a"]);
+    assert_eq!(
+        trace.markings,
+        vec![
+            Marking::new(vec![1, 0, 0, 0]),
+            Marking::new(vec![0, 1, 0, 0])
+        ]
+    );
+    assert_eq!(dead_markings, 2);
+}
+
+#[test]
 fn bounds_are_reported() {
     let net = paper_3x3();
     let err = net.t_invariants_bounded(10).unwrap_err();
@@ -428,10 +459,49 @@ fn paper_3x3_demonstrative_net() {
     assert_eq!((dead_markings, explored, complete), (1, 10, true));
 }
 
+/// One token moving between `n` places, one transition per ordered pair.
+fn complete_state_machine(n: usize) -> Net {
+    let mut net = Net::new();
+    let ps: Vec<PlaceId> = (0..n)
+        .map(|i| net.add_place(&format!("q{i}"), u32::from(i == 0)).unwrap())
+        .collect();
+    for i in 0..n {
+        for j in 0..n {
+            if i != j {
+                let t = net.add_transition(&format!("m{i}_{j}")).unwrap();
+                net.add_arc_in(ps[i], t, 1).unwrap();
+                net.add_arc_out(t, ps[j], 1).unwrap();
+            }
+        }
+    }
+    net
+}
+
+#[test]
+fn state_machine_cycles_are_the_t_invariants() {
+    // The minimal T-invariants of a state machine are its elementary cycles. On
+    // the complete digraph with n nodes: C(n,k) (k-1)! cycles of length k.
+    // n = 3: 3 + 2 = 5; n = 4: 6 + 8 + 6 = 20; n = 5: 10 + 20 + 30 + 24 = 84.
+    for (n, cycles) in [(3, 5), (4, 20), (5, 84)] {
+        let net = complete_state_machine(n);
+        let x = net.t_invariants().unwrap();
+        assert_eq!(x.len(), cycles, "n = {n}");
+        assert!(x.iter().all(|xi| xi.weights().iter().all(|&w| w <= 1)));
+        // P: the token is conserved, sum of all places.
+        assert_eq!(weights(&net.p_invariants().unwrap()), vec![vec![1; n]]);
+    }
+}
+
 /// A random net: 2..=5 places with 0..=2 tokens, 1..=5 transitions with up to
 /// two input and two output arcs of weight 1..=`max_weight`.
 fn arb_net(max_weight: u32) -> impl Strategy<Value = Net> {
-    (2usize..6, 1usize..6).prop_flat_map(move |(np, nt)| {
+    arb_net_sized(5, 5, max_weight)
+}
+
+/// A random net of 2..=`places` places and 1..=`transitions` transitions, as
+/// [`arb_net`].
+fn arb_net_sized(places: usize, transitions: usize, max_weight: u32) -> impl Strategy<Value = Net> {
+    (2usize..=places, 1usize..=transitions).prop_flat_map(move |(np, nt)| {
         let tokens = prop::collection::vec(0u32..3, np);
         let arc = (0..np, 1u32..=max_weight);
         let arcs = prop::collection::vec(
@@ -550,7 +620,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
 
     #[test]
-    fn invariants_are_semiflows_and_complete(net in arb_net(2)) {
+    fn invariants_are_semiflows_and_complete(net in arb_net_sized(7, 8, 2)) {
         let w = net.incidence_matrix();
         let rows: Vec<Vec<i64>> = (0..w.rows()).map(|r| w.row(r).unwrap().to_vec()).collect();
         let cols: Vec<Vec<i64>> = (0..w.cols())
