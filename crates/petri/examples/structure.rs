@@ -2,7 +2,7 @@
 //! (`scripts/crosscheck-petri-structure.py`): P- and T-invariants, minimal
 //! siphons and traps, Commoner's condition and the bounded deadlock search.
 //!
-//! `cargo run -p petri --example structure -- FILE.pnml`
+//! `cargo run -p petri --example structure -- FILE.pnml [MAX_MARKINGS]`
 //! `cargo run -p petri --example structure -- --dump DIR` writes the nets of
 //! `tests/structural_analysis.rs` into DIR as `<name>.pnml`.
 
@@ -14,7 +14,7 @@ use serde_json::{json, Value};
 #[path = "../tests/common/mod.rs"]
 mod common;
 
-/// Bound on markings of the deadlock search.
+/// Bound on markings of the deadlock search unless one is given.
 const MAX_MARKINGS: usize = 200_000;
 
 fn place_ids(net: &Net, set: &[PlaceId]) -> Vec<String> {
@@ -23,14 +23,14 @@ fn place_ids(net: &Net, set: &[PlaceId]) -> Vec<String> {
         .collect()
 }
 
-fn report(net: &Net) -> Result<Value, Box<dyn Error>> {
+fn report(net: &Net, max_markings: usize) -> Result<Value, Box<dyn Error>> {
     let p_inv = net.p_invariants()?;
     let t_inv = net.t_invariants()?;
     let siphons = net.minimal_siphons();
     let traps = net.minimal_traps();
     let commoner = net.commoner();
     let complemented = net.with_complementary_places()?.commoner();
-    let deadlock = net.deadlock_report(MAX_MARKINGS)?;
+    let deadlock = net.deadlock_report(max_markings)?;
     let sets = |f: &petri::Finding<Vec<Vec<PlaceId>>>| -> Vec<Vec<String>> {
         f.value.iter().map(|s| place_ids(net, s)).collect()
     };
@@ -79,13 +79,20 @@ fn main() -> Result<(), Box<dyn Error>> {
             }
             Ok(())
         }
-        [file] => {
+        [file, rest @ ..] if rest.len() <= 1 => {
+            let max_markings = match rest.first() {
+                Some(n) => n.parse().map_err(|e| format!("MAX_MARKINGS '{n}': {e}"))?,
+                None => MAX_MARKINGS,
+            };
             let xml =
                 std::fs::read_to_string(file).map_err(|e| format!("cannot read {file}: {e}"))?;
             let net = Net::from_pnml(&xml).map_err(|e| format!("{file}: {e}"))?;
-            println!("{}", serde_json::to_string_pretty(&report(&net)?)?);
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&report(&net, max_markings)?)?
+            );
             Ok(())
         }
-        _ => Err("usage: structure FILE.pnml | structure --dump DIR".into()),
+        _ => Err("usage: structure FILE.pnml [MAX_MARKINGS] | structure --dump DIR".into()),
     }
 }
