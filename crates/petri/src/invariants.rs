@@ -31,11 +31,13 @@ use crate::net::Net;
 /// The bound on rows of the Farkas table used by [`Net::p_invariants`] and
 /// [`Net::t_invariants`].
 ///
-/// The table after each eliminated column holds at most this many rows, and one
-/// column's candidates are at most the product of its positive and negative rows,
-/// so time stays in the tens of seconds and memory in the hundreds of MB for nets
-/// with a few hundred nodes. Nets built by hand and the lot nets of the kernel are
-/// far below it.
+/// The table never holds more rows than this while a column is eliminated, so
+/// memory stays at `bound x (places + transitions)` integers; each new row is
+/// compared with the rows kept, so time grows with the square of the bound.
+/// Measured (release, the shared 2-core machine): the T-invariants of a complete
+/// state machine on 7 places (42 transitions, 2365 minimal cycles) take 83 ms;
+/// on 8 places (16 064 cycles) the default bound stops the search after 76 ms with
+/// [`AnalysisError::TooManyRows`], and a bound of 20 000 finds them in 3.9 s.
 pub const DEFAULT_MAX_ROWS: usize = 5_000;
 
 /// A semiflow: a non-negative integer weight per place (P-invariant) or per
@@ -224,6 +226,10 @@ fn farkas(
         }
         rows = kept;
     }
+    // Every column was eliminated, so the constraint part of each row is zero.
+    debug_assert!(rows
+        .iter()
+        .all(|r| r.v.get(..m).is_some_and(|c| c.iter().all(|&x| x == 0))));
     let mut out: Vec<Invariant> = rows
         .into_iter()
         .map(|r| {
@@ -385,9 +391,8 @@ mod tests {
 
     #[test]
     fn farkas_on_a_hand_matrix() {
-        // Three places, one transition moving a token from place 0 to 1 and
-        // one to 2 with weight 2 in and 1 out: column (-2, 1, 1)^T... as rows:
-        // y0 * -2 + y1 + y2 = 0 -> minimal supports {0,1} (1,2,0) and {0,2} (1,0,2).
+        // One constraint column (-2, 1, 1): -2 y0 + y1 + y2 = 0. The cone y >= 0
+        // has two rays, (1, 2, 0) and (1, 0, 2), sorted by support {0,1} < {0,2}.
         let a = vec![vec![-2], vec![1], vec![1]];
         let y = farkas(&a, &["t".to_string()], "P-invariants", 100).unwrap();
         let w: Vec<&[u64]> = y.iter().map(Invariant::weights).collect();
