@@ -6,6 +6,7 @@ mod common;
 mod drive;
 mod files;
 mod fuzzy_cmd;
+mod lot_gen;
 mod net;
 mod paper;
 mod paper_real_car;
@@ -65,6 +66,8 @@ enum Command {
     TpcapScore(tpcap_score::Args),
     /// Write seeded random hard cases (tight parallel, perpendicular and angled spaces) as TPCAP files.
     TpcapGen(tpcap_gen::Args),
+    /// Write a seeded garage (rows of parallel, perpendicular or angled spaces) as a scenario file.
+    LotGen(lot_gen::Args),
     /// Compare steering laws on the same plans and cars; write track_bench.csv, summary.json, tracking.png.
     TrackBench(track_bench::Args),
 }
@@ -97,6 +100,7 @@ fn main() {
         Command::TrackBench(a) => track_bench::run(a),
         Command::TpcapScore(a) => tpcap_score::run(a),
         Command::TpcapGen(a) => tpcap_gen::run(a),
+        Command::LotGen(a) => lot_gen::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

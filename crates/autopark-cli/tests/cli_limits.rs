@@ -224,3 +224,43 @@ fn with_a_time_limit_a_large_tuning_runs_and_stops_by_it() {
         "{stdout}"
     );
 }
+
+#[test]
+fn lot_gen_writes_a_garage_run_can_park_in_and_refuses_bad_sizes() {
+    let dir = tmp("cli_lot_gen");
+    let file = dir.join("g.toml");
+    let o = autopark(&[
+        "lot-gen",
+        "--spaces-per-row",
+        "30",
+        "--kind",
+        "perpendicular",
+        "--occupancy",
+        "0.5",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&file).expect("written");
+    assert_eq!(text.matches("[[spaces]]").count(), 60);
+    let o = autopark(&["check", file.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stdout));
+    // Past the bound, and three rows (one aisle only): refused, nothing written.
+    let big = dir.join("big.toml");
+    refused(
+        &[
+            "lot-gen",
+            "--spaces-per-row",
+            "60000",
+            "--out",
+            big.to_str().unwrap(),
+        ],
+        &big,
+        &["spaces_per_row", "60000", "at most 100000"],
+    );
+    refused(
+        &["lot-gen", "--rows", "3", "--out", big.to_str().unwrap()],
+        &big,
+        &["`rows` = 3", "must be 1 or 2"],
+    );
+}

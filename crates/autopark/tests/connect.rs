@@ -258,13 +258,8 @@ fn starts_anywhere_with_any_heading_park_without_contact() {
         n += 1;
         let mut ctrl = TwoStageController::paper_unoptimised();
         let mut k = KernelRoutes::new(&sc).unwrap();
-        let r = autopark::sim::simulate_with_caches(
-            &sc,
-            &mut ctrl,
-            &mut k,
-            &unguarded(&sc),
-            caches.clone(),
-        );
+        let r =
+            autopark::sim::simulate_with_caches(&sc, &mut ctrl, &mut k, &unguarded(&sc), &caches);
         assert_eq!(r.outcome, Outcome::Parked, "{:?}: {}", sc.start, r.reason);
         assert_eq!(r.collisions, 0, "{:?}", sc.start);
         assert_eq!(r.touching_motions, 0);

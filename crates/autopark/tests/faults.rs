@@ -39,7 +39,7 @@ fn run(sc: &Scenario, noise: Noise) -> RunRecord {
     opts.set_plant(PlantParams::ideal().with_noise(&noise));
     opts.plant_seed = 11;
     opts.guard = false;
-    let r = simulate_with_caches(sc, &mut ctrl, &mut source, &opts, caches());
+    let r = simulate_with_caches(sc, &mut ctrl, &mut source, &opts, &caches());
     println!(
         "{:?} `{}` space {:?} replans {} contacts {} err {:.3} m {:.2} deg events {:?}",
         r.outcome,

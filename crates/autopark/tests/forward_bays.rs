@@ -46,7 +46,7 @@ fn every_entry_of_a_forward_bay_is_one_forward_run_onto_the_goal() {
             bays_with_entries += 1;
         }
         let goal = space.goal_pose(&sc.vehicle);
-        for (start, path) in &c.entries {
+        for (start, path) in c.entries.iter() {
             assert_eq!(path.gear_runs(), 1, "{}", c.space);
             assert!(path.segments.iter().all(|s| s.gear == Gear::Forward));
             let s = path.start().unwrap();

@@ -5,6 +5,7 @@
 use crate::geometry::segment::segment_distance;
 use crate::geometry::{rect_polygon_distance, OrientedRect};
 use crate::model::world::{Margins, World};
+use glam::DVec2;
 
 /// The tightest spot of a footprint: how much clearance is left over the margin, and to what.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -81,6 +82,27 @@ impl World {
             }
         }
         out
+    }
+
+    /// The part of this world that matters for rear-axle positions inside the world box
+    /// `[lo, hi]`: the boundary and the obstacles whose bounding box comes within `pad`
+    /// of it. With `pad` at least the car's reach from its rear axle plus the largest
+    /// margin, no footprint over the box can tell the two worlds apart; the slack test
+    /// is linear in the obstacles, so a long lot gets much cheaper.
+    pub fn near(&self, lo: DVec2, hi: DVec2, pad: f64) -> World {
+        let (lo, hi) = (lo - DVec2::splat(pad), hi + DVec2::splat(pad));
+        World {
+            boundary: self.boundary.clone(),
+            obstacles: self
+                .obstacles
+                .iter()
+                .filter(|o| {
+                    let (a, b) = (o.polygon.aabb_min(), o.polygon.aabb_max());
+                    a.x <= hi.x && b.x >= lo.x && a.y <= hi.y && b.y >= lo.y
+                })
+                .cloned()
+                .collect(),
+        }
     }
 
     /// Whether the footprint keeps every margin.

@@ -5,6 +5,7 @@
 //! queries we need (rectangle against polygon, with a distance) are small. `parry2d-f64`
 //! is used as an oracle in the property tests.
 
+pub mod clip;
 pub mod distance;
 pub mod hull;
 pub mod intersect;

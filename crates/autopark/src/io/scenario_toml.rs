@@ -190,6 +190,11 @@ pub fn parse(text: &str, file: &str) -> Result<Scenario, ScenarioError> {
     check(raw, file)
 }
 
+/// The file as TOML text (what `parse` reads back).
+pub fn to_text(file: &ScenarioFile) -> Result<String, toml::ser::Error> {
+    toml::to_string(file)
+}
+
 /// Checks a parsed file.
 pub fn check(raw: ScenarioFile, file: &str) -> Result<Scenario, ScenarioError> {
     let c = Check { file };
@@ -458,7 +463,13 @@ impl Check<'_> {
                 half: DVec2::new(0.5 * space.length_m - 1e-3, 0.5 * space.width_m - 1e-3),
                 axis_u: DVec2::new(space.heading_rad.cos(), space.heading_rad.sin()),
             };
+            let reach = |s: &Space| 0.5 * s.length_m.hypot(s.width_m);
             for (j, other) in spaces.iter().enumerate() {
+                // Farther apart than their half-diagonals: cannot overlap (keeps a
+                // 10 000-space garage's check from building 10^8 outlines).
+                if (other.center - space.center).length() > reach(other) + reach(&space) {
+                    continue;
+                }
                 if let Some(op) = other.polygon() {
                     if crate::geometry::rect_intersects_polygon(&shrunk, &op) {
                         return Err(self.bad(

@@ -229,7 +229,34 @@ impl AisleGrid {
 
     /// Index into [`cells`](Self::cells) of the free cell at (row, col).
     pub fn index_of(&self, row: u8, col: usize) -> Option<usize> {
-        self.cells.iter().position(|c| c.row == row && c.col == col)
+        // The cells are sorted by row, then column (`new`).
+        self.cells
+            .binary_search_by_key(&(row, col), |c| (c.row, c.col))
+            .ok()
+    }
+
+    /// Indices of the free cells whose column lies in `cols` (any row), in cell order:
+    /// what a query about one stretch of the aisle needs, without a pass over the
+    /// whole aisle.
+    pub fn cells_in_columns(&self, cols: std::ops::RangeInclusive<usize>) -> Vec<usize> {
+        let mut out = Vec::new();
+        for row in 1..=ROWS {
+            let from = self
+                .cells
+                .partition_point(|c| (c.row, c.col) < (row, *cols.start()));
+            out.extend((from..self.cells.len()).take_while(|&i| {
+                self.cells
+                    .get(i)
+                    .is_some_and(|c| c.row == row && c.col <= *cols.end())
+            }));
+        }
+        out
+    }
+
+    /// The column (1-based, possibly outside 1..=cols) over the aisle-frame coordinate
+    /// `u` along the aisle, metres.
+    pub fn column_at(&self, u: f64) -> i64 {
+        (u / self.col_length_m).floor() as i64 + 1
     }
 
     /// The free cell that holds the car at `pose`: the cell whose box contains the

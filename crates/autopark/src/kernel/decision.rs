@@ -58,11 +58,20 @@ pub struct RouteLimits {
     /// graph, an upper bound) the length bound is lowered, down to the shortest
     /// length; if even that is too many, only the shortest route is returned.
     pub max_enumerated: u64,
+    /// Routes are enumerated to at most this many free spaces, the nearest (fewest
+    /// firings) first: the candidate spaces. A garage has hundreds of free spaces; a
+    /// plan takes one of the nearest, and each candidate costs a manoeuvre cache.
+    #[serde(default = "default_max_spaces")]
+    pub max_spaces: usize,
+}
+
+fn default_max_spaces() -> usize {
+    8
 }
 
 impl Default for RouteLimits {
     /// Shortest + 2 firings, at most 16; 6 routes per space; 200 000 markings; 50 000
-    /// candidate sequences.
+    /// candidate sequences; the 8 nearest free spaces.
     fn default() -> Self {
         RouteLimits {
             extra_len: 2,
@@ -70,6 +79,7 @@ impl Default for RouteLimits {
             max_routes: 6,
             max_markings: 200_000,
             max_enumerated: 50_000,
+            max_spaces: default_max_spaces(),
         }
     }
 }
@@ -209,6 +219,10 @@ pub struct RouteSet {
     pub spaces: Vec<SpaceRoutes>,
     /// Free spaces no route reaches.
     pub unreachable: Vec<String>,
+    /// Reachable free spaces beyond the [`RouteLimits::max_spaces`] nearest, whose routes
+    /// were not enumerated.
+    #[serde(default)]
+    pub not_enumerated: usize,
 }
 
 impl RouteSet {
@@ -401,66 +415,42 @@ impl Kernel {
             .marking(usize::MAX, |k| free.get(k).copied().unwrap_or(false));
     }
 
-    /// For each free space, the simple firing sequences from the current marking to a
-    /// marking with a token in its `PG`, from the engine's reachability graph
-    /// (`shortest_sequence` for the length, `simple_sequences` for the routes), within
-    /// [`RouteLimits`]. Fails with [`KernelError::NoFreeSpaceReachable`] when no free
+    /// For each of the [`RouteLimits::max_spaces`] nearest free spaces, the simple firing
+    /// sequences from the current marking to a marking with a token in its `PG`, from the
+    /// engine's reachability graph (`shortest_sequence` for the length, `simple_sequences`
+    /// for the routes), within [`RouteLimits`]. Fails with [`KernelError::NoFreeSpaceReachable`] when no free
     /// space has a route.
     pub fn routes(&self) -> Result<RouteSet, KernelError> {
         let graph = self.reachability()?;
-        let mut spaces = Vec::new();
+        let mut nearest = Vec::new();
         let mut unreachable = Vec::new();
         for (k, s) in self.lot.spaces().iter().enumerate() {
             if self.marking.tokens(s.free) == 0 {
                 continue;
             }
             let parked = s.parked;
-            let target = |m: &Marking| m.tokens(parked) > 0;
-            let Some(shortest) = graph.shortest_sequence(target).value else {
-                unreachable.push(s.id.clone());
-                continue;
-            };
-            let l0 = shortest.len();
-            let wanted = (l0 + self.limits.extra_len)
-                .min(self.limits.max_len)
-                .max(l0);
-            let walks = walks_to_target(&graph, &target, wanted);
-            let mut bound = None;
-            let mut total = 0u64;
-            for (len, &n) in walks.iter().enumerate().skip(1) {
-                total = total.saturating_add(n);
-                if len >= l0 && total <= self.limits.max_enumerated {
-                    bound = Some(len);
-                }
+            match graph
+                .shortest_sequence(|m: &Marking| m.tokens(parked) > 0)
+                .value
+            {
+                Some(shortest) => nearest.push((shortest.len(), k, shortest)),
+                None => unreachable.push(s.id.clone()),
             }
-            let (sequences, used, cut_by_enumeration) = match bound {
-                Some(b) => (graph.simple_sequences(target, b).value, b, b < wanted),
-                None => (vec![shortest], l0, true),
-            };
-            let found = sequences.len();
-            let routes: Vec<LotRoute> = sequences
-                .iter()
-                .take(self.limits.max_routes)
-                .map(|seq| self.route_of(k, seq))
-                .collect();
-            spaces.push(SpaceRoutes {
-                space: s.id.clone(),
-                shortest_len: l0,
-                cut_by_count: found > routes.len(),
-                found,
-                max_len: used,
-                cut_by_length: wanted < l0 + self.limits.extra_len,
-                cut_by_enumeration,
-                routes,
-            });
         }
-        if spaces.is_empty() {
+        if nearest.is_empty() {
             return Err(KernelError::NoFreeSpaceReachable {
                 from: self.car_place(),
                 free: unreachable,
             });
         }
-        spaces.sort_by_key(|s| s.shortest_len);
+        // Stable: equally near spaces stay in scenario order.
+        nearest.sort_by_key(|&(len, k, _)| (len, k));
+        let not_enumerated = nearest.len().saturating_sub(self.limits.max_spaces.max(1));
+        nearest.truncate(self.limits.max_spaces.max(1));
+        let spaces = nearest
+            .into_iter()
+            .map(|(_, k, shortest)| self.space_routes(&graph, k, shortest))
+            .collect();
         Ok(RouteSet {
             from: self.car_place(),
             markings: graph.len(),
@@ -468,7 +458,53 @@ impl Kernel {
             graph_complete: graph.is_complete(),
             spaces,
             unreachable,
+            not_enumerated,
         })
+    }
+
+    /// The routes to space `k` within [`RouteLimits`], given its shortest.
+    fn space_routes(
+        &self,
+        graph: &ReachabilityGraph,
+        k: usize,
+        shortest: FiringSequence,
+    ) -> SpaceRoutes {
+        let s = &self.lot.spaces()[k];
+        let parked = s.parked;
+        let target = |m: &Marking| m.tokens(parked) > 0;
+        let l0 = shortest.len();
+        let wanted = (l0 + self.limits.extra_len)
+            .min(self.limits.max_len)
+            .max(l0);
+        let walks = walks_to_target(graph, &target, wanted);
+        let mut bound = None;
+        let mut total = 0u64;
+        for (len, &n) in walks.iter().enumerate().skip(1) {
+            total = total.saturating_add(n);
+            if len >= l0 && total <= self.limits.max_enumerated {
+                bound = Some(len);
+            }
+        }
+        let (sequences, used, cut_by_enumeration) = match bound {
+            Some(b) => (graph.simple_sequences(target, b).value, b, b < wanted),
+            None => (vec![shortest], l0, true),
+        };
+        let found = sequences.len();
+        let routes: Vec<LotRoute> = sequences
+            .iter()
+            .take(self.limits.max_routes)
+            .map(|seq| self.route_of(k, seq))
+            .collect();
+        SpaceRoutes {
+            space: s.id.clone(),
+            shortest_len: l0,
+            cut_by_count: found > routes.len(),
+            found,
+            max_len: used,
+            cut_by_length: wanted < l0 + self.limits.extra_len,
+            cut_by_enumeration,
+            routes,
+        }
     }
 
     fn route_of(&self, space: usize, seq: &FiringSequence) -> LotRoute {

@@ -10,13 +10,14 @@ use super::aisle::{AisleError, AisleGrid, ROWS};
 use super::local_net::ManoeuvreKind;
 use crate::collision::World;
 use crate::manoeuvre::quintic::Quintic;
-use crate::manoeuvre::regions::{world_for_space, Grid, Manoeuvre, StartRegion};
+use crate::manoeuvre::regions::{Grid, Manoeuvre, StartRegion};
 use crate::model::angle::wrap_pi;
 use crate::model::path::{Gear, Segment};
 use crate::model::scenario::Scenario;
 use crate::model::settings::Family;
 use crate::model::space::Space;
 use crate::model::vehicle::Pose;
+use crate::model::world::ObstacleId;
 use glam::DVec2;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -166,25 +167,8 @@ pub struct LotGeometry {
     pub family: Family,
 }
 
-/// The part of `world` that matters for rear-axle positions inside the world box
-/// `[lo, hi]`: the boundary and the obstacles whose bounding box comes within `pad`
-/// of it. With `pad` at least the car's reach from its rear axle plus the largest
-/// margin, no footprint over the box can tell the two worlds apart; the slack test
-/// is linear in the obstacles, so a long lot gets much cheaper.
 fn crop(world: &World, lo: DVec2, hi: DVec2, pad: f64) -> World {
-    let (lo, hi) = (lo - DVec2::splat(pad), hi + DVec2::splat(pad));
-    World {
-        boundary: world.boundary.clone(),
-        obstacles: world
-            .obstacles
-            .iter()
-            .filter(|o| {
-                let (a, b) = (o.polygon.aabb_min(), o.polygon.aabb_max());
-                a.x <= hi.x && b.x >= lo.x && a.y <= hi.y && b.y >= lo.y
-            })
-            .cloned()
-            .collect(),
-    }
+    world.near(lo, hi, pad)
 }
 
 /// The world bounding box of a box given in a frame.
@@ -269,14 +253,7 @@ impl LotGeometry {
     pub fn compute_with(scenario: &Scenario, family: Family) -> Result<LotGeometry, AisleError> {
         let world = scenario.world();
         let grid = AisleGrid::new(scenario, &world)?;
-        let m = &scenario.margins;
-        let pad = scenario.vehicle.max_reach_from_rear_axle()
-            + m.wall_m
-                .max(m.kerb_m)
-                .max(m.parked_car_m)
-                .max(m.other_m)
-                .max(0.0)
-            + 0.5;
+        let pad = crate::manoeuvre::cache::crop_pad(scenario);
         let ctx = Context {
             scenario,
             world: &world,
@@ -466,31 +443,52 @@ impl Context<'_> {
                 window.y_max + grid.row_width_m,
             ),
         );
-        let space_world = crop(&world_for_space(scenario, space), lo, hi, pad);
-        let approaches =
-            ready_approaches(scenario, &space_world, grid, candidates, family, k, space);
+        // The lot's world near the space, without the space's own parked car (as
+        // `world_for_space`, without copying the whole lot's world per space).
+        let own = ObstacleId::ParkedCar(space.id.clone());
+        let mut space_world = crop(self.world, lo, hi, pad);
+        space_world.obstacles.retain(|o| o.id != own);
+        // Only cells within reach of the window can start an approach ending in it: an
+        // approach ends at most 1.5 columns along from its cell.
+        let us = [lo, DVec2::new(hi.x, lo.y), hi, DVec2::new(lo.x, hi.y)]
+            .map(|c| Pose::new(c.x, c.y, 0.0).to_local(&grid.frame).position().x);
+        let u_lo = us.iter().fold(f64::INFINITY, |a, &b| a.min(b));
+        let u_hi = us.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b));
+        let first = (grid.column_at(u_lo) - 2).max(1) as usize;
+        let last = (grid.column_at(u_hi) + 2).max(0) as usize;
+        let near_cells = grid.cells_in_columns(first..=last);
+        let approaches = ready_approaches(
+            scenario,
+            &space_world,
+            grid,
+            candidates,
+            &near_cells,
+            family,
+            (k, space),
+        );
         (info, approaches, park)
     }
 }
 
-/// The approaches from every aisle cell that end in region 1 of `space`: per cell and
-/// kind, the first fraction whose end the space's manoeuvre enters.
+/// The approaches from the aisle cells `near_cells` (those that can reach the space's
+/// window) that end in region 1 of `space`: per cell and kind, the first fraction whose
+/// end the space's manoeuvre enters.
 fn ready_approaches(
     scenario: &Scenario,
     space_world: &World,
     grid: &AisleGrid,
     candidates: &Candidates,
+    near_cells: &[usize],
     family: Family,
-    k: usize,
-    space: &Space,
+    (k, space): (usize, &Space),
 ) -> Vec<LotMove> {
     let window = Grid::default();
     let mut region1: HashMap<(i64, i64), bool> = HashMap::new();
     // Built on first use: its in-space moves cost about 0.3 ms.
     let mut manoeuvre: Option<Manoeuvre> = None;
     let mut approaches = Vec::new();
-    for (i, cell) in grid.cells.iter().enumerate() {
-        let Some(cands) = candidates.get(i) else {
+    for &i in near_cells {
+        let (Some(cell), Some(cands)) = (grid.cells.get(i), candidates.get(i)) else {
             continue;
         };
         let mut slot = 0usize;

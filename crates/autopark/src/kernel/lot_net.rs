@@ -331,7 +331,11 @@ impl LotNet {
 
     /// The cell a place stands for, if it is a cell place.
     pub fn cell_of_place(&self, place: PlaceId) -> Option<usize> {
-        self.cells.iter().position(|&p| p == place)
+        // The cells are the net's first places, in order (`from_geometry`).
+        match self.cells.get(place.index()) {
+            Some(&p) if p == place => Some(place.index()),
+            _ => self.cells.iter().position(|&p| p == place),
+        }
     }
 
     /// Spaces in scenario order, with their places.

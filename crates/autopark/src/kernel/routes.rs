@@ -8,7 +8,7 @@
 
 use crate::collision::{Margins, ValidityChecker, World};
 use crate::kernel::{ConnectEnd, Connection, Kernel, KernelError, LotRoute};
-use crate::manoeuvre::cache::SpaceCache;
+use crate::manoeuvre::cache::CacheSource;
 use crate::manoeuvre::join::MAX_START_HEADING_RAD;
 use crate::model::scenario::Scenario;
 use crate::model::vehicle::Pose;
@@ -41,6 +41,8 @@ pub struct KernelRoutes {
     kernel: Kernel,
     /// Free spaces the last [`RouteSource::routes`] found no route to.
     unreachable: Vec<String>,
+    /// Spaces the last [`RouteSource::routes`] offered routes to.
+    reached: usize,
     applied: BTreeSet<String>,
     half: DVec2,
 }
@@ -60,6 +62,7 @@ impl KernelRoutes {
         Ok(KernelRoutes {
             kernel,
             unreachable: Vec::new(),
+            reached: 0,
             applied,
             half,
         })
@@ -120,7 +123,7 @@ impl KernelRoutes {
         &self,
         scenario: &Scenario,
         world: &World,
-        caches: &[SpaceCache],
+        caches: &dyn CacheSource,
         pose: Pose,
         spaces: &[String],
     ) -> Vec<(
@@ -166,7 +169,10 @@ impl KernelRoutes {
         };
         let reduced = (margins != scenario.margins).then_some(margins);
         let mut out = Vec::new();
-        for (_, space) in targets.into_iter().take(CONNECT_MAX_SPACES) {
+        targets.truncate(CONNECT_MAX_SPACES);
+        let ids: Vec<String> = targets.iter().map(|(_, s)| s.id.clone()).collect();
+        let caches = caches.caches(scenario, &ids);
+        for (_, space) in targets {
             let mut entries: Vec<(f64, &(Pose, crate::model::path::Path))> = caches
                 .iter()
                 .find(|c| c.space == space.id)
@@ -228,13 +234,18 @@ impl RouteSource for KernelRoutes {
         &mut self,
         scenario: &Scenario,
         world: &World,
-        caches: &[SpaceCache],
+        caches: &dyn CacheSource,
         pose: Pose,
         occupied: &BTreeMap<String, bool>,
         scope: ConnectScope,
     ) -> Vec<RouteSpec> {
         self.apply(occupied);
         let spaces = match scope {
+            // With as many spaces reached as the kernel offers, the unreachable ones are
+            // not candidates: a search to each would cost milliseconds for nothing.
+            ConnectScope::Unreachable if self.reached >= self.kernel.limits().max_spaces => {
+                Vec::new()
+            }
             ConnectScope::Unreachable => self.unreachable.clone(),
             ConnectScope::All => self.kernel.free_spaces(),
         };
@@ -283,6 +294,7 @@ impl RouteSource for KernelRoutes {
         match self.kernel.routes_from(pose) {
             Ok(set) => {
                 self.unreachable = set.unreachable.clone();
+                self.reached = set.spaces.len();
                 set.all_routes()
                     .into_iter()
                     .map(|r| self.to_spec(r))
@@ -290,13 +302,36 @@ impl RouteSource for KernelRoutes {
             }
             Err(KernelError::NoFreeSpaceReachable { free, .. }) => {
                 self.unreachable = free;
+                self.reached = 0;
                 Vec::new()
             }
             Err(_) => {
                 self.unreachable.clear();
+                self.reached = 0;
                 Vec::new()
             }
         }
+    }
+
+    /// The car's place for the record and the kernel's marking, hashed: the marking
+    /// below is a function of both (and of `occupied` only through the kernel's
+    /// marking, which [`apply`](Self::apply) keeps in step).
+    fn marking_fingerprint(&self, pose: Pose, occupied: &BTreeMap<String, bool>) -> Option<u64> {
+        use std::hash::{Hash, Hasher};
+        let lot = self.kernel.lot();
+        let m = self.kernel.marking();
+        let off = lot.off_place().filter(|&p| m.tokens(p) > 0);
+        let here = off.or_else(|| self.kernel.locate(pose).and_then(|c| lot.cell_place(c)));
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        here.map(|p| p.index()).hash(&mut h);
+        m.as_slice().hash(&mut h);
+        // Occupancy not yet applied to the kernel shows in the record through the
+        // kernel only after `apply`; hash it too so a change is never missed.
+        for (id, taken) in occupied {
+            id.hash(&mut h);
+            taken.hash(&mut h);
+        }
+        Some(h.finish())
     }
 
     /// The kernel's marking, with the car's token in the cell it stands in now (between

@@ -5,6 +5,7 @@
 pub mod arcs;
 pub mod bays;
 pub mod cache;
+pub mod cache_key;
 pub mod feasibility;
 pub mod join;
 pub mod quintic;

@@ -11,7 +11,7 @@
 //! Eq. 11: `fitness = 1 / (W1 D/D_max + W2 N_g/N_g,max + W3 sum|phi|/(sum|phi|)_max)`,
 //! maxima over the current population, by [`genetic::NormalisedCost`].
 
-use crate::collision::{Margins, ObstacleId, ValidityChecker, World};
+use crate::collision::{Margins, ValidityChecker, World};
 use crate::manoeuvre::cache::SpaceCache;
 use crate::manoeuvre::join::{join, join_from_any};
 use crate::model::path::{Path, Segment};
@@ -202,18 +202,7 @@ impl<'a> Optimiser<'a> {
         world: &'a World,
         caches: &'a [SpaceCache],
     ) -> Self {
-        let recheck = caches
-            .iter()
-            .map(|c| {
-                let own = ObstacleId::ParkedCar(c.space.clone());
-                world
-                    .obstacles
-                    .iter()
-                    .filter(|o| o.id != own)
-                    .any(|o| !c.checked_against.contains(&o.polygon))
-                    || world.boundary.is_none()
-            })
-            .collect();
+        let recheck = caches.iter().map(|c| c.needs_recheck(world)).collect();
         Optimiser {
             vehicle: *vehicle,
             margins: *margins,

@@ -2,7 +2,7 @@
 //! and the GA over them. The simulator and `autopark plan` both plan through it.
 
 use crate::collision::World;
-use crate::manoeuvre::cache::SpaceCache;
+use crate::manoeuvre::cache::CacheSource;
 use crate::model::scenario::Scenario;
 use crate::model::vehicle::Pose;
 use crate::planning::optimiser::{Optimiser, OptimiserConfig, Plan};
@@ -13,11 +13,14 @@ use std::collections::BTreeMap;
 /// the free spaces they do not reach; when none of those gives a feasible path (the car
 /// off the aisle, facing away, part-way into a space), over connections to any free
 /// space. Returns the routes the plan was chosen from, and the plan.
+///
+/// The manoeuvre caches are asked for the spaces the routes lead to only (the kernel
+/// offers its nearest candidates), so a large lot builds only those.
 pub fn plan(
     source: &mut dyn RouteSource,
     scenario: &Scenario,
     world: &World,
-    caches: &[SpaceCache],
+    caches: &dyn CacheSource,
     pose: Pose,
     occupied: &BTreeMap<String, bool>,
     cfg: &OptimiserConfig,
@@ -34,7 +37,14 @@ pub fn plan(
         occupied,
         ConnectScope::Unreachable,
     ));
-    let opt = Optimiser::new(&scenario.vehicle, &scenario.margins, world, caches);
+    let mut ids: Vec<String> = Vec::new();
+    for r in routes.iter().filter(|r| r.lead.is_none()) {
+        if !ids.contains(&r.space) {
+            ids.push(r.space.clone());
+        }
+    }
+    let built = caches.caches(scenario, &ids);
+    let opt = Optimiser::new(&scenario.vehicle, &scenario.margins, world, &built);
     match opt.optimise(pose, &routes, cfg) {
         Ok(p) => (routes, Ok(p)),
         Err(e) => {

@@ -4,7 +4,7 @@
 //! neither depends on the other.
 
 use crate::collision::{Margins, World};
-use crate::manoeuvre::cache::SpaceCache;
+use crate::manoeuvre::cache::CacheSource;
 use crate::model::path::Path;
 use crate::model::scenario::Scenario;
 use crate::model::vehicle::Pose;
@@ -87,12 +87,19 @@ pub trait RouteSource {
         &mut self,
         _scenario: &Scenario,
         _world: &World,
-        _caches: &[SpaceCache],
+        _caches: &dyn CacheSource,
         _pose: Pose,
         _occupied: &BTreeMap<String, bool>,
         _scope: ConnectScope,
     ) -> Vec<RouteSpec> {
         Vec::new()
+    }
+    /// A cheap fingerprint of what [`marking`](Self::marking) would return for `pose` and
+    /// `occupied`: equal fingerprints mean equal markings, so a recorder polling every
+    /// step need not build the marking of a large lot each time. `None`: no fingerprint,
+    /// build the marking.
+    fn marking_fingerprint(&self, _pose: Pose, _occupied: &BTreeMap<String, bool>) -> Option<u64> {
+        None
     }
     /// The marking to record: tokens by place name.
     fn marking(

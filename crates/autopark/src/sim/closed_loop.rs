@@ -10,7 +10,7 @@ use crate::io::run_record::{
     EventRecord, MarkingRecord, Outcome, PlanRecord, RunRecord, SimStep, SpaceRecord,
     VehicleRecord, WorldRecord,
 };
-use crate::manoeuvre::cache::{space_caches, SpaceCache};
+use crate::manoeuvre::cache::{CacheSource, LazyCaches};
 use crate::model::lot_state::LotState;
 use crate::model::path::Segment;
 use crate::model::plant::PlantParams;
@@ -87,22 +87,23 @@ pub fn simulate(
     source: &mut dyn RouteSource,
     opts: &SimOptions,
 ) -> RunRecord {
-    simulate_with_caches(scenario, controller, source, opts, space_caches(scenario))
+    simulate_with_caches(scenario, controller, source, opts, &LazyCaches::new())
 }
 
-/// [`simulate`] with the per-space manoeuvre caches given (see [`SpaceCache`]), so that
-/// many runs on one lot can share them. Caches computed with fewer obstacles than the run
+/// [`simulate`] with the per-space manoeuvre caches given (see
+/// [`SpaceCache`](crate::manoeuvre::cache::SpaceCache)), so that many runs on one lot
+/// can share them. Caches computed with fewer obstacles than the run
 /// meets are still safe: every decoded path is checked against the world as it stands.
 pub fn simulate_with_caches(
     scenario: &Scenario,
     controller: &mut TwoStageController,
     source: &mut dyn RouteSource,
     opts: &SimOptions,
-    caches: Vec<SpaceCache>,
+    caches: &dyn CacheSource,
 ) -> RunRecord {
     let wall = std::time::Instant::now();
     let mut run = ClosedLoop::new(scenario, source, opts);
-    run.run(controller, &caches);
+    run.run(controller, caches);
     run.record(wall.elapsed().as_secs_f64() * 1e3)
 }
 
@@ -170,6 +171,9 @@ pub(super) struct ClosedLoop<'a> {
     pub(super) events: Vec<EventRecord>,
     plans: Vec<PlanRecord>,
     pub(super) markings: Vec<MarkingRecord>,
+    /// The source's fingerprint of the marking last compared (see
+    /// [`RouteSource::marking_fingerprint`]).
+    pub(super) last_fingerprint: Option<u64>,
     steps: Vec<SimStep>,
     pose: Pose,
     t: f64,
@@ -199,6 +203,7 @@ impl<'a> ClosedLoop<'a> {
             events: Vec::new(),
             plans: Vec::new(),
             markings,
+            last_fingerprint: None,
             steps: Vec::new(),
             pose: scenario.start,
             t: 0.0,
@@ -227,7 +232,7 @@ impl<'a> ClosedLoop<'a> {
     }
 
     /// Plans, drives and re-plans until the car parks, gives up or runs out of time.
-    fn run(&mut self, controller: &mut TwoStageController, caches: &[SpaceCache]) {
+    fn run(&mut self, controller: &mut TwoStageController, caches: &dyn CacheSource) {
         loop {
             let Some((plan, index)) = self.plan_next(caches) else {
                 return;
@@ -275,7 +280,7 @@ impl<'a> ClosedLoop<'a> {
 
     /// The next plan from where the car stands, recorded; `None` (with the reason) when
     /// there is none or the re-plans are used up.
-    fn plan_next(&mut self, caches: &[SpaceCache]) -> Option<(Plan, usize)> {
+    fn plan_next(&mut self, caches: &dyn CacheSource) -> Option<(Plan, usize)> {
         if self.plans.len() > self.opts.max_replans {
             self.reason = format!("gave up after {} re-plans", self.opts.max_replans);
             return None;
@@ -445,6 +450,11 @@ impl<'a> ClosedLoop<'a> {
     }
 
     fn note_marking(&mut self, abs_t: f64, pose: Pose) {
+        let print = self.source.marking_fingerprint(pose, self.lot.occupancy());
+        if print.is_some() && print == self.last_fingerprint {
+            return;
+        }
+        self.last_fingerprint = print;
         if let Some(last) = self.markings.last() {
             let now = self.marking_at(pose);
             if now != last.tokens {
@@ -504,6 +514,7 @@ impl<'a> ClosedLoop<'a> {
                     t: self.t,
                     tokens: self.marking_at(self.pose),
                 });
+                self.last_fingerprint = None;
                 return true;
             }
             self.event(self.t, "failed", self.reason.clone());
@@ -524,6 +535,7 @@ impl<'a> ClosedLoop<'a> {
             }
         }
         self.markings.push(MarkingRecord { t: self.t, tokens });
+        self.last_fingerprint = None;
         false
     }
 

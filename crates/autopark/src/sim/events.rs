@@ -51,6 +51,7 @@ impl ClosedLoop<'_> {
             }
             let tokens = self.marking_at(pose);
             self.markings.push(MarkingRecord { t, tokens });
+            self.last_fingerprint = None;
         }
         interrupt
     }

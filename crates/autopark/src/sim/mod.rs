@@ -16,6 +16,7 @@ pub mod batch;
 pub mod car;
 mod closed_loop;
 mod events;
+pub mod lot_gen;
 pub mod tpcap;
 pub mod tpcap_gen;
 pub mod tpcap_score;

@@ -189,7 +189,7 @@ impl Variations {
             &mut source,
             &sc,
             &world,
-            &self.store.caches_for(&sc),
+            &self.store,
             sc.start,
             lot.occupancy(),
             &ocfg,

@@ -2,8 +2,7 @@
 //! [`CacheStrategy`]).
 
 use super::config::CacheStrategy;
-use crate::manoeuvre::cache::SpaceCache;
-use crate::manoeuvre::regions::world_for_space;
+use crate::manoeuvre::cache::{CacheSource, SpaceCache};
 use crate::model::scenario::Scenario;
 use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex, OnceLock};
@@ -85,9 +84,20 @@ impl CacheStore {
                     .and_then(|k| key_occ.get(k).copied())
                     .unwrap_or(false);
             }
-            let w = world_for_space(&lot, space);
-            Arc::new(SpaceCache::new(&lot, &w, space, lot.planner.family))
+            Arc::new(SpaceCache::for_space(&lot, space))
         });
         Some(c.clone())
+    }
+}
+
+/// Built on first use, for the spaces a plan considers, as the variation `scenario`
+/// has its neighbours.
+impl CacheSource for CacheStore {
+    fn caches(&self, scenario: &Scenario, ids: &[String]) -> Vec<SpaceCache> {
+        ids.iter()
+            .filter_map(|id| scenario.spaces.iter().position(|s| &s.id == id))
+            .filter_map(|i| self.cache(scenario, i))
+            .map(|c| (*c).clone())
+            .collect()
     }
 }

@@ -86,7 +86,7 @@ fn simulate_variation(
             &mut ctrl,
             &mut source,
             &opts,
-            store.caches_for(sc),
+            store,
         )),
         Err(e) => Err(Box::new(BatchRow {
             seed: v.seed,

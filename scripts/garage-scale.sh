@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Time and peak memory of `autopark run` on generated garages of 10, 100, 1,000 and
+# 10,000 spaces (two rows of parallel spaces along one aisle, 70 % taken, seed 1), on
+# the ideal car and on the realistic one, with /usr/bin/time. Prints a Markdown table.
+#
+#   scripts/garage-scale.sh [BIN]      # BIN: an autopark binary (default: release build)
+#   SIZES="10 100 1000" scripts/garage-scale.sh
+set -euo pipefail
+here="$(cd "$(dirname "$0")/.." && pwd)"
+bin="${1:-$here/target/release/autopark}"
+[ -x "$bin" ] || (cd "$here" && cargo build --release -q -p autopark-cli)
+out="$(mktemp -d)"
+trap 'rm -rf "$out"' EXIT
+echo "| spaces | free | car | outcome | re-plans | wall s | user s | peak MB | run.json MB |"
+echo "|---|---|---|---|---|---|---|---|---|"
+for n in ${SIZES:-10 100 1000 10000}; do
+  "$bin" lot-gen --spaces-per-row $((n / 2)) --out "$out/g$n.toml" > "$out/gen.txt"
+  free="$(sed -E 's/.*, ([0-9]+) free.*/\1/' "$out/gen.txt")"
+  for plant in ideal realistic; do
+    /usr/bin/time -f "%e %U %M" -o "$out/time.txt" "$bin" run "$out/g$n.toml" \
+      --plant "$plant" --out "$out/r$n$plant" > /dev/null
+    read -r wall user kb < "$out/time.txt"
+    python3 - "$out/r$n$plant/run.json" "$n" "$free" "$plant" "$wall" "$user" "$kb" <<'PY'
+import json, os, sys
+path, n, free, plant, wall, user, kb = sys.argv[1:]
+r = json.load(open(path))
+mb = os.path.getsize(path) / 1e6
+print(f"| {n} | {free} | {plant} | {r['outcome']} | {r['replans']} | {float(wall):.2f} | {float(user):.2f} | {int(kb) / 1024:.0f} | {mb:.1f} |")
+PY
+  done
+done
