@@ -5,6 +5,7 @@ mod check;
 mod common;
 mod drive;
 mod files;
+mod fleet;
 mod fuzzy_cmd;
 mod net;
 mod paper;

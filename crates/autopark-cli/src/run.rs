@@ -30,6 +30,10 @@ pub struct RunArgs {
     out: PathBuf,
     #[command(flatten)]
     plant: crate::common::PlantArgs,
+    /// Fleet scenarios (`[[cars]]`): take resources step by step instead of reserving
+    /// a car's whole route (the naive policy, which can deadlock).
+    #[arg(long)]
+    no_reservation: bool,
 }
 
 /// Arguments of `autopark demo`.
@@ -130,6 +134,12 @@ pub fn run(args: RunArgs) -> Result<()> {
         sc.seed = s;
     }
     args.plant.apply(&mut sc)?;
+    if !sc.cars.is_empty() {
+        return crate::fleet::run(&sc, &args.out, args.no_reservation);
+    }
+    if args.no_reservation {
+        anyhow::bail!("--no-reservation is for scenarios with [[cars]]");
+    }
     let mut ctrl = crate::files::controller(args.controller.as_deref(), Some(&sc))?;
     let r = run_scenario(&sc, &mut ctrl, &args.out, !args.plant.no_guard)?;
     print_summary(&r, &args.out);

@@ -1,6 +1,8 @@
 //! File formats as text: the domain parses strings and readers and never opens a file.
 
 pub mod batch_row;
+pub mod fleet_record;
+pub mod fleet_toml;
 pub mod plant_table;
 pub mod run_record;
 pub mod scenario_toml;

@@ -179,6 +179,9 @@ pub struct ScenarioFile {
     /// Timed events.
     #[serde(default)]
     pub events: Vec<EventFile>,
+    /// Many cars ([`crate::io::fleet_toml`]); none for a single-car scenario.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub cars: Vec<crate::io::fleet_toml::CarFile>,
 }
 
 /// Parses and checks scenario text; `file` names it in errors.
@@ -218,7 +221,7 @@ pub fn check(raw: ScenarioFile, file: &str) -> Result<Scenario, ScenarioError> {
         .plant
         .resolve()
         .map_err(|(field, value, rule)| c.bad(format!("plant.{field}"), value, &rule))?;
-    let scenario = Scenario {
+    let mut scenario = Scenario {
         name: raw.name,
         description: raw.description,
         seed: raw.seed,
@@ -232,6 +235,7 @@ pub fn check(raw: ScenarioFile, file: &str) -> Result<Scenario, ScenarioError> {
         controller: raw.controller,
         plant,
         events,
+        cars: Vec::new(),
     };
     let slack = scenario
         .checker(&scenario.world())
@@ -252,6 +256,7 @@ pub fn check(raw: ScenarioFile, file: &str) -> Result<Scenario, ScenarioError> {
             &format!("the car's footprint there touches {what}"),
         ));
     }
+    scenario.cars = crate::io::fleet_toml::check_cars(&raw.cars, &scenario, file)?;
     Ok(scenario)
 }
 

@@ -16,6 +16,8 @@ pub mod decision;
 pub mod local_net;
 pub mod lot_geometry;
 pub mod lot_net;
+pub mod reservation;
+pub mod resources;
 pub mod routes;
 
 pub use aisle::{AisleError, AisleGrid, Cell};

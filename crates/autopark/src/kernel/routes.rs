@@ -37,6 +37,7 @@ pub const CONNECT_GOAL_EXPANSIONS: usize = 6_000;
 const START_SLACK_M: f64 = 1e-3;
 
 /// The lot's Petri net kernel, kept in step with the run's occupancy.
+#[derive(Clone)]
 pub struct KernelRoutes {
     kernel: Kernel,
     /// Free spaces the last [`RouteSource::routes`] found no route to.

@@ -2,6 +2,7 @@
 //! gear runs, parking spaces, and the checked scenario with its settings.
 
 pub mod angle;
+pub mod fleet;
 pub mod limits;
 pub mod lot_state;
 pub mod path;

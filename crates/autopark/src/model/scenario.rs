@@ -85,6 +85,10 @@ pub struct Scenario {
     pub plant: crate::model::plant::PlantParams,
     /// Events sorted by time.
     pub events: Vec<Event>,
+    /// Many cars (the `[[cars]]` tables, [`crate::sim::fleet`]); empty for the
+    /// single-car scenario, which then runs exactly as before.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub cars: Vec<crate::model::fleet::CarTask>,
 }
 
 impl Scenario {

@@ -1,0 +1,1 @@
+//! Seeded random fleet lots (placeholder, filled in below).
