@@ -6,6 +6,7 @@ mod common;
 mod drive;
 mod files;
 mod fleet;
+mod fleet_batch;
 mod fuzzy_cmd;
 mod net;
 mod paper;
@@ -68,6 +69,8 @@ enum Command {
     TpcapGen(tpcap_gen::Args),
     /// Compare steering laws on the same plans and cars; write track_bench.csv, summary.json, tracking.png.
     TrackBench(track_bench::Args),
+    /// Run seeded random multi-car lots (many cars, the reservation net); write fleet_batch.csv, summary.json.
+    FleetBatch(fleet_batch::Args),
 }
 
 fn main() {
@@ -98,6 +101,7 @@ fn main() {
         Command::TrackBench(a) => track_bench::run(a),
         Command::TpcapScore(a) => tpcap_score::run(a),
         Command::TpcapGen(a) => tpcap_gen::run(a),
+        Command::FleetBatch(a) => fleet_batch::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

@@ -123,6 +123,8 @@ struct CarSim {
     parked: bool,
     /// Speed of its last step, m/s.
     last_v: f64,
+    /// The lot's [`Fleet::epoch`] when it last planned.
+    planned_epoch: usize,
 }
 
 /// Runs a fleet scenario with the caches computed here.
@@ -153,6 +155,9 @@ pub(super) struct Fleet<'a> {
     /// Spaces occupied at the start by cars that are not in the fleet.
     fixed: BTreeSet<String>,
     holder: Vec<Option<usize>>,
+    /// Counts the changes of the static world (a car parked, a leaving car set off or
+    /// left): a car blocked by a parked car, or with no plan, plans again only after one.
+    epoch: usize,
     /// The static world of the contact test: the fixed parked cars, kerbs, walls.
     fixed_world: World,
     t: f64,
@@ -242,6 +247,7 @@ impl<'a> Fleet<'a> {
                 held: mine,
                 parked,
                 last_v: 0.0,
+                planned_epoch: usize::MAX,
                 task: task.clone(),
             });
         }
@@ -257,6 +263,7 @@ impl<'a> Fleet<'a> {
             cars,
             fixed,
             holder,
+            epoch: 0,
             t: 0.0,
             deadlocks: 0,
             events: Vec::new(),
@@ -315,6 +322,9 @@ impl<'a> Fleet<'a> {
             self.note_marking();
             self.record_steps();
             self.count_contacts();
+            if !progress && self.stalled() {
+                break;
+            }
             if !progress && self.is_deadlock() {
                 self.deadlocks += 1;
                 let stuck: Vec<String> = self
@@ -374,7 +384,10 @@ impl<'a> Fleet<'a> {
     /// waits on a parked car, else ask for the grant.
     fn wait_step(&mut self, i: usize) -> bool {
         let needs_plan = match &self.cars[i].route {
-            None => self.t + 1e-9 >= self.cars[i].next_plan_s,
+            None => {
+                self.t + 1e-9 >= self.cars[i].next_plan_s
+                    && self.cars[i].planned_epoch != self.epoch
+            }
             Some(a) => {
                 let grant = a.net.transitions[0];
                 let taken = a.target.is_some_and(|r| !self.net.is_free(r));
@@ -383,7 +396,7 @@ impl<'a> Fleet<'a> {
                     .missing(grant)
                     .iter()
                     .any(|r| self.holder[*r].is_none_or(|h| self.cars[h].parked));
-                taken || on_parked
+                taken || (on_parked && self.cars[i].planned_epoch != self.epoch)
             }
         };
         if needs_plan && !self.plan(i) {
@@ -397,6 +410,9 @@ impl<'a> Fleet<'a> {
         if self.fire(i, grant) {
             let c = &mut self.cars[i];
             c.phase = Phase::Moving;
+            if c.parked {
+                self.epoch += 1;
+            }
             c.parked = false;
             let detail = format!(
                 "enters its route to {}",
@@ -436,6 +452,7 @@ impl<'a> Fleet<'a> {
             self.cars[i].next_plan_s = f64::INFINITY;
             return self.plan_failed(i, why);
         }
+        self.cars[i].planned_epoch = self.epoch;
         let statics = self.static_spaces();
         let own_home = match &self.cars[i].task.kind {
             CarKind::Leave { space, .. } => Some(space.clone()),
@@ -469,7 +486,7 @@ impl<'a> Fleet<'a> {
                 seed,
             ),
             CarKind::Leave { space, exit } => {
-                super::fleet_plan::plan_departure(self.sc, &world, &space, exit)
+                super::fleet_plan::plan_departure(self.sc, &world, self.caches, &space, exit)
             }
         };
         let planned = match planned {
@@ -542,6 +559,7 @@ impl<'a> Fleet<'a> {
             .any(|(j, c)| j != i && matches!(c.phase, Phase::Moving | Phase::NotYet));
         let c = &mut self.cars[i];
         c.route = None;
+        c.record.reason = why.clone();
         if others_busy && c.plans <= MAX_FLEET_REPLANS && c.next_plan_s.is_finite() {
             c.next_plan_s = self.t + RETRY_S;
             return false;

@@ -83,6 +83,7 @@ impl Fleet<'_> {
         };
         c.record.outcome = outcome;
         c.parked = outcome == CarOutcome::Parked;
+        self.epoch += 1;
         let detail = format!(
             "{} {} {}",
             c.task.id,
@@ -96,6 +97,32 @@ impl Fleet<'_> {
     /// every car on a route waits on a resource that no moving car will give back.
     pub(super) fn is_deadlock(&self) -> bool {
         self.cars.iter().any(|c| c.phase == Phase::Moving)
+    }
+
+    /// No car moves or is yet to come, and the waiting ones cannot be granted: the
+    /// world will not change again, so they fail (a car waits for cars, never for
+    /// nothing). Returns whether the run is over.
+    pub(super) fn stalled(&mut self) -> bool {
+        let active = self
+            .cars
+            .iter()
+            .any(|c| matches!(c.phase, Phase::Moving | Phase::NotYet));
+        if active {
+            return false;
+        }
+        for i in 0..self.cars.len() {
+            if self.cars[i].phase == Phase::Waiting {
+                let c = &mut self.cars[i];
+                c.phase = Phase::Done;
+                c.record.outcome = CarOutcome::Failed;
+                if c.record.reason.is_empty() {
+                    c.record.reason = "no plan that the lot as it stands can grant".into();
+                }
+                let detail = format!("{}: {}", c.task.id, c.record.reason);
+                self.event("failed", detail);
+            }
+        }
+        true
     }
 
     /// Whether car `c` stands in the lot (moving, or parked there).
