@@ -89,13 +89,22 @@ impl FleetNet {
         held: &BTreeSet<usize>,
         policy: Policy,
     ) -> Result<FleetNet, NetError> {
+        let names = map.resources().iter().map(|r| r.name.clone()).collect();
+        FleetNet::with_resources(names, held, policy)
+    }
+
+    /// Resource places by name (each should start with `R_`), every one free except
+    /// those in `held`: for nets without a lot (tests, other resource models).
+    pub fn with_resources(
+        names: Vec<String>,
+        held: &BTreeSet<usize>,
+        policy: Policy,
+    ) -> Result<FleetNet, NetError> {
         let mut net = Net::new();
         net.set_id("fleet");
         let mut resources = Vec::new();
-        let mut names = Vec::new();
-        for (i, r) in map.resources().iter().enumerate() {
-            resources.push(net.add_place(&r.name, u32::from(!held.contains(&i)))?);
-            names.push(r.name.clone());
+        for (i, name) in names.iter().enumerate() {
+            resources.push(net.add_place(name, u32::from(!held.contains(&i)))?);
         }
         let marking = net.initial_marking();
         Ok(FleetNet {

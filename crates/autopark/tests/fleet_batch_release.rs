@@ -1,0 +1,34 @@
+//! 1000 seeded random multi-car lots with the reservation policy: 0 contacts, 0
+//! deadlocks, every car parked or left. Release only (about two minutes on two cores);
+//! `.ci/run` runs it. Prints the figures docs/fleet.md quotes.
+#![cfg(not(debug_assertions))]
+
+use autopark::kernel::reservation::Policy;
+use autopark::sim::fleet_batch::run_batch;
+
+#[test]
+fn thousand_random_lots_without_contact_or_deadlock() {
+    let t0 = std::time::Instant::now();
+    let (rows, s) = run_batch(1000, 1, Policy::Reservation).expect("batch");
+    println!(
+        "{} runs, {} cars: {} parked, {} left, {} not done; {} deadlock runs, {} contact steps; \
+         {:.1} cars parked per hour; waiting p50 {:.2} s, p95 {:.2} s; {:.1} s",
+        rows.len(),
+        s.cars,
+        s.parked,
+        s.left,
+        s.not_done,
+        s.deadlocks,
+        s.collisions,
+        s.throughput_per_h,
+        s.waited_p50_s,
+        s.waited_p95_s,
+        t0.elapsed().as_secs_f64()
+    );
+    for (why, n) in &s.reasons {
+        println!("  {n} x {why}");
+    }
+    assert_eq!(s.collisions, 0);
+    assert_eq!(s.deadlocks, 0);
+    assert_eq!(s.parked + s.left, s.cars, "{:?}", s.reasons);
+}

@@ -1,0 +1,220 @@
+//! The shipped garage-swap scenario (issue #15, "Many cars"): with the reservation policy
+//! every car parks or leaves, with no contact (checked here again on the trajectories
+//! with every car's footprint, no guard) and no deadlock, and every moving car's
+//! footprint lies in resources it alone holds; with the naive policy
+//! (`--no-reservation`) the cars lock head-on.
+
+use autopark::geometry::sat::rect_intersects_convex;
+use autopark::geometry::Polygon;
+use autopark::io::fleet_record::{CarOutcome, FleetRecord};
+use autopark::kernel::reservation::Policy;
+use autopark::kernel::resources::ResourceMap;
+use autopark::kernel::routes::KernelRoutes;
+use autopark::model::fleet::CarKind;
+use autopark::model::scenario::Scenario;
+use autopark::model::vehicle::Pose;
+use autopark::sim::fleet::{simulate_fleet, FleetOptions};
+use std::collections::{BTreeMap, BTreeSet};
+
+fn swap() -> Scenario {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/garage-swap.toml");
+    autopark::io::scenario_toml::parse(
+        &std::fs::read_to_string(&path).expect("readable scenario file"),
+        &path.display().to_string(),
+    )
+    .expect("shipped scenario")
+}
+
+fn run(sc: &Scenario, policy: Policy) -> FleetRecord {
+    let mut opts = FleetOptions::from_scenario(sc);
+    opts.policy = policy;
+    simulate_fleet(sc, &opts).expect("fleet run")
+}
+
+/// Where every car stands at time `t` (moving, parked in the lot, waiting in its space),
+/// read from the record alone.
+fn poses_at(sc: &Scenario, r: &FleetRecord, t: f64) -> Vec<(String, Pose, bool)> {
+    let mut out = Vec::new();
+    for (task, car) in sc.cars.iter().zip(&r.cars) {
+        let steps: Vec<_> = r.steps.iter().filter(|s| s.car == car.id).collect();
+        let now = steps.iter().find(|s| (s.t - t).abs() < 1e-9);
+        if let Some(s) = now {
+            out.push((car.id.clone(), Pose::new(s.x, s.y, s.theta), true));
+            continue;
+        }
+        let first = steps.first().map_or(f64::INFINITY, |s| s.t);
+        match &task.kind {
+            CarKind::Leave { space, .. } if t < first => {
+                let home = sc.space(space).expect("space").goal_pose(&sc.vehicle);
+                out.push((car.id.clone(), home, false));
+            }
+            CarKind::Park { .. } if car.outcome == CarOutcome::Parked => {
+                if let Some(last) = steps.last().filter(|s| s.t < t) {
+                    out.push((car.id.clone(), Pose::new(last.x, last.y, last.theta), false));
+                }
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
+#[test]
+fn reservation_parks_and_leaves_every_car_without_contact_or_deadlock() {
+    let sc = swap();
+    let r = run(&sc, Policy::Reservation);
+    assert_eq!(r.deadlocks, 0);
+    assert_eq!(r.collisions, 0);
+    assert!(r.all_done, "{:#?}", r.cars);
+    for c in &r.cars {
+        let want = if c.id.starts_with('L') {
+            CarOutcome::Left
+        } else {
+            CarOutcome::Parked
+        };
+        assert_eq!(c.outcome, want, "{c:?}");
+        assert_eq!(c.collisions, 0);
+        assert!(c.length_m > 5.0, "{c:?}");
+    }
+    // Contacts again, from the trajectories alone: every pair of cars in the lot with
+    // zero margin, and every moving car against the static world (the parked cars that
+    // are not in the fleet as their spaces).
+    let fixed: BTreeSet<&str> = ["S1", "S5", "S6"].into();
+    let world = sc.world_where(|s| fixed.contains(s.id.as_str()));
+    let checker = autopark::collision::ValidityChecker::contact(&sc.vehicle, &world);
+    let times: BTreeSet<u64> = r.steps.iter().map(|s| (s.t * 1e6).round() as u64).collect();
+    assert!(times.len() > 500, "{} steps", times.len());
+    for t in times {
+        let t = t as f64 / 1e6;
+        let cars = poses_at(&sc, &r, t);
+        for (a, (ida, pa, moving)) in cars.iter().enumerate() {
+            let fa = sc.vehicle.footprint(*pa);
+            if *moving {
+                assert!(
+                    checker.slack(*pa).distance_m > 0.0,
+                    "{ida} touches the lot at {t}"
+                );
+            }
+            for (idb, pb, _) in &cars[a + 1..] {
+                let fb = Polygon::new(sc.vehicle.footprint(*pb).corners().to_vec()).unwrap();
+                assert!(
+                    !rect_intersects_convex(&fa, &fb),
+                    "{ida} touches {idb} at {t}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn every_moving_footprint_lies_in_resources_its_car_alone_holds() {
+    let sc = swap();
+    let r = run(&sc, Policy::Reservation);
+    let mut free = sc.clone();
+    free.spaces.iter_mut().for_each(|s| s.occupied = false);
+    free.cars.clear();
+    let kernel = KernelRoutes::new(&free).expect("kernel");
+    let map = ResourceMap::new(&sc, kernel.kernel().lot().grid());
+    let names: Vec<&str> = map.resources().iter().map(|r| r.name.as_str()).collect();
+    assert_eq!(r.resources, names);
+    let mut checked = 0;
+    for s in &r.steps {
+        let held: &BTreeMap<String, String> = &r
+            .markings
+            .iter()
+            .rev()
+            .find(|m| m.t <= s.t + 1e-9)
+            .expect("a marking record")
+            .held;
+        let fp = sc.vehicle.footprint(Pose::new(s.x, s.y, s.theta));
+        let meets = map.footprint_set(&fp, &BTreeSet::new());
+        assert!(!meets.is_empty());
+        for i in meets {
+            let name = &map.resources()[i].name;
+            assert_eq!(
+                held.get(name),
+                Some(&s.car),
+                "{} at {} meets {name}",
+                s.car,
+                s.t
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 1000, "{checked}");
+}
+
+#[test]
+fn naive_policy_deadlocks_head_on() {
+    let sc = swap();
+    let r = run(&sc, Policy::Naive);
+    assert!(
+        r.deadlocks >= 1 || r.collisions > 0,
+        "the naive policy neither deadlocked nor collided"
+    );
+    assert_eq!(r.deadlocks, 1);
+    assert!(!r.all_done);
+    let stuck: Vec<&str> = r
+        .cars
+        .iter()
+        .filter(|c| c.outcome == CarOutcome::Deadlock)
+        .map(|c| c.id.as_str())
+        .collect();
+    assert!(stuck.contains(&"A") && stuck.contains(&"L1"), "{stuck:?}");
+    assert!(r.events.iter().any(|e| e.kind == "deadlock"));
+}
+
+#[test]
+fn same_seed_same_record() {
+    let sc = swap();
+    let mut a = run(&sc, Policy::Reservation);
+    let mut b = run(&sc, Policy::Reservation);
+    a.wall_ms = 0.0;
+    b.wall_ms = 0.0;
+    assert_eq!(a, b);
+}
+
+#[test]
+fn a_waiting_car_is_granted_at_the_first_step_its_whole_route_is_free() {
+    let sc = swap();
+    let r = run(&sc, Policy::Reservation);
+    let dt = sc.controller.dt_s;
+    // L1 sets off at 0 s while A, first served, drives in: L1 waits in S2 until A has
+    // given back every resource of L1's route.
+    let l1 = r.cars.iter().find(|c| c.id == "L1").unwrap();
+    let grants: Vec<f64> = r
+        .events
+        .iter()
+        .filter(|e| e.kind == "grant" && e.detail.starts_with("L1:"))
+        .map(|e| e.t)
+        .collect();
+    assert_eq!(grants.len(), 1);
+    let t_grant = grants[0];
+    assert!(t_grant > 0.0);
+    // Waited from its departure time to its grant, and never on its route.
+    assert!(
+        (l1.waited_s - (t_grant - l1.arrive_s)).abs() < 0.5 * dt,
+        "{} vs {}",
+        l1.waited_s,
+        t_grant
+    );
+    let at = |t: f64| {
+        &r.markings
+            .iter()
+            .rev()
+            .find(|m| m.t <= t + 1e-9)
+            .unwrap()
+            .held
+    };
+    let mine: Vec<&String> = at(t_grant)
+        .iter()
+        .filter(|(_, c)| *c == "L1")
+        .map(|(n, _)| n)
+        .collect();
+    // One step earlier another car held one of them; at the grant none.
+    let before = at(t_grant - dt);
+    assert!(mine
+        .iter()
+        .any(|n| before.get(*n).is_some_and(|c| c != "L1")));
+}
