@@ -5,6 +5,8 @@ mod check;
 mod common;
 mod drive;
 mod files;
+mod fleet;
+mod fleet_batch;
 mod fuzzy_cmd;
 mod lot_gen;
 mod net;
@@ -70,6 +72,8 @@ enum Command {
     LotGen(lot_gen::Args),
     /// Compare steering laws on the same plans and cars; write track_bench.csv, summary.json, tracking.png.
     TrackBench(track_bench::Args),
+    /// Run seeded random multi-car lots (many cars, the reservation net); write fleet_batch.csv, summary.json.
+    FleetBatch(fleet_batch::Args),
 }
 
 fn main() {
@@ -101,6 +105,7 @@ fn main() {
         Command::TpcapScore(a) => tpcap_score::run(a),
         Command::TpcapGen(a) => tpcap_gen::run(a),
         Command::LotGen(a) => lot_gen::run(a),
+        Command::FleetBatch(a) => fleet_batch::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

@@ -193,6 +193,12 @@ impl CacheSource for [SpaceCache] {
     }
 }
 
+impl CacheSource for &[SpaceCache] {
+    fn caches(&self, scenario: &Scenario, ids: &[String]) -> Vec<SpaceCache> {
+        (**self).caches(scenario, ids)
+    }
+}
+
 impl CacheSource for Vec<SpaceCache> {
     fn caches(&self, scenario: &Scenario, ids: &[String]) -> Vec<SpaceCache> {
         self.as_slice().caches(scenario, ids)

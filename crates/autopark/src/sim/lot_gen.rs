@@ -270,6 +270,7 @@ pub fn garage(spec: &GarageSpec) -> Result<ScenarioFile, GarageError> {
         obstacles,
         spaces,
         events: Vec::new(),
+        cars: Vec::new(),
     })
 }
 
