@@ -164,3 +164,65 @@ fn tpcap_report_draws_the_trajectory_its_speed_and_steering_and_the_score() {
         "no rendered limits row"
     );
 }
+
+#[test]
+fn fleet_report_draws_every_car_its_reservation_and_the_table() {
+    let sc = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/garage-swap.toml");
+    let out = std::env::temp_dir().join(format!("autopark-e2e-fleet-{}", std::process::id()));
+    let status = Command::new(env!("CARGO_BIN_EXE_autopark"))
+        .arg("run")
+        .arg(&sc)
+        .arg("--out")
+        .arg(&out)
+        .status()
+        .expect("autopark runs");
+    assert!(status.success());
+    let report = out.join("report.html");
+    let html = std::fs::read_to_string(&report).expect("report written");
+    assert!(!html.contains("/*FLEET_DATA*/null"), "data inlined");
+    let Some(browser) = chromium() else {
+        assert!(
+            std::env::var("CI").is_err(),
+            "CI must have chromium installed"
+        );
+        eprintln!("skipped: no chromium on PATH");
+        return;
+    };
+    let profile = out.join("profile");
+    let dom = Command::new(&browser)
+        .args(browser_args(&profile))
+        .arg("--dump-dom")
+        .arg(format!("file://{}", report.display()))
+        .output()
+        .expect("chromium runs");
+    let dom = String::from_utf8_lossy(&dom.stdout).to_string();
+    let status_div = dom
+        .lines()
+        .find(|l| l.contains("id=\"status\""))
+        .unwrap_or_else(|| panic!("status element: {}", &dom[..dom.len().min(2000)]));
+    assert!(status_div.contains("data-error=\"\""), "{status_div}");
+    // The page opens at the busiest moment: the first car's whole route reserved.
+    let held: usize = status_div
+        .split("data-held-drawn=\"")
+        .nth(1)
+        .and_then(|s| s.split('"').next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0);
+    assert!(held >= 10, "{status_div}");
+    assert!(
+        !status_div.contains("data-cars-drawn=\"0\""),
+        "{status_div}"
+    );
+    // Every car of the record in the table, with its outcome.
+    let record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    for c in record["cars"].as_array().unwrap() {
+        let id = c["id"].as_str().unwrap();
+        let outcome = c["outcome"].as_str().unwrap();
+        assert!(
+            dom.contains(&format!("</span>{id}</td>"))
+                && dom.contains(&format!("<td>{outcome}</td>")),
+            "car {id} ({outcome}) not in the rendered table"
+        );
+    }
+}
