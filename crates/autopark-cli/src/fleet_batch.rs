@@ -2,7 +2,6 @@
 //! throughput, waiting percentiles, deadlocks and contacts.
 
 use anyhow::{Context, Result};
-use autopark::kernel::reservation::Policy;
 use autopark::sim::fleet_batch::{run_batch, MAX_FLEET_RUNS};
 use std::path::PathBuf;
 
@@ -18,6 +17,10 @@ pub struct Args {
     /// Take resources step by step (the naive policy) instead of whole routes.
     #[arg(long)]
     no_reservation: bool,
+    /// Take resources step by step, each only if every car could still finish (the
+    /// banker's algorithm).
+    #[arg(long, conflicts_with = "no_reservation")]
+    banker: bool,
     /// Output directory.
     #[arg(long, default_value = "out/fleet-batch")]
     out: PathBuf,
@@ -28,11 +31,7 @@ pub fn run(args: Args) -> Result<()> {
     if !(1..=MAX_FLEET_RUNS).contains(&args.runs) {
         anyhow::bail!("--runs {}: must lie in 1..={MAX_FLEET_RUNS}", args.runs);
     }
-    let policy = if args.no_reservation {
-        Policy::Naive
-    } else {
-        Policy::Reservation
-    };
+    let policy = crate::fleet::policy(args.no_reservation, args.banker);
     let t0 = std::time::Instant::now();
     let (rows, summary) = run_batch(args.runs, args.seed, policy).context("fleet batch")?;
     std::fs::create_dir_all(&args.out)

@@ -63,7 +63,20 @@ fn poses_at(sc: &Scenario, r: &FleetRecord, t: f64) -> Vec<(String, Pose, bool)>
 #[test]
 fn reservation_parks_and_leaves_every_car_without_contact_or_deadlock() {
     let sc = swap();
-    let r = run(&sc, Policy::Reservation);
+    every_car_done_without_contact(&sc, &run(&sc, Policy::Reservation));
+}
+
+#[test]
+fn banker_parks_and_leaves_every_car_without_contact_or_deadlock() {
+    let sc = swap();
+    let r = run(&sc, Policy::Banker);
+    every_car_done_without_contact(&sc, &r);
+    footprints_in_resources_their_car_alone_holds(&sc, &r);
+}
+
+/// Every car parked or left, no deadlock, no contact: in the record, and again from the
+/// trajectories alone.
+fn every_car_done_without_contact(sc: &Scenario, r: &FleetRecord) {
     assert_eq!(r.deadlocks, 0);
     assert_eq!(r.collisions, 0);
     assert!(r.all_done, "{:#?}", r.cars);
@@ -87,7 +100,7 @@ fn reservation_parks_and_leaves_every_car_without_contact_or_deadlock() {
     assert!(times.len() > 500, "{} steps", times.len());
     for t in times {
         let t = t as f64 / 1e6;
-        let cars = poses_at(&sc, &r, t);
+        let cars = poses_at(sc, r, t);
         for (a, (ida, pa, moving)) in cars.iter().enumerate() {
             let fa = sc.vehicle.footprint(*pa);
             if *moving {
@@ -110,12 +123,15 @@ fn reservation_parks_and_leaves_every_car_without_contact_or_deadlock() {
 #[test]
 fn every_moving_footprint_lies_in_resources_its_car_alone_holds() {
     let sc = swap();
-    let r = run(&sc, Policy::Reservation);
+    footprints_in_resources_their_car_alone_holds(&sc, &run(&sc, Policy::Reservation));
+}
+
+fn footprints_in_resources_their_car_alone_holds(sc: &Scenario, r: &FleetRecord) {
     let mut free = sc.clone();
     free.spaces.iter_mut().for_each(|s| s.occupied = false);
     free.cars.clear();
     let kernel = KernelRoutes::new(&free).expect("kernel");
-    let map = ResourceMap::new(&sc, kernel.kernel().lot().grid());
+    let map = ResourceMap::new(sc, kernel.kernel().lot().grid());
     let names: Vec<&str> = map.resources().iter().map(|r| r.name.as_str()).collect();
     assert_eq!(r.resources, names);
     let mut checked = 0;

@@ -11,6 +11,7 @@
 //! routes to the free spaces from the current marking.
 
 pub mod aisle;
+pub mod banker;
 pub mod connection;
 pub mod decision;
 pub mod local_net;

@@ -44,6 +44,10 @@ pub enum Policy {
     Reservation,
     /// Step by step as the car goes (`--no-reservation`; can deadlock).
     Naive,
+    /// Step by step, each step taken only if the state stays safe (Habermann's
+    /// banker's algorithm, [`crate::kernel::banker`]; `--policy banker`): deadlock-free,
+    /// and cars follow one another into an aisle.
+    Banker,
 }
 
 /// A car's route in the net.
@@ -182,7 +186,7 @@ impl FleetNet {
             ahead.extend(route.steps[j].set.iter().copied());
             let mut s: BTreeSet<usize> = match self.policy {
                 Policy::Reservation => ahead.clone(),
-                Policy::Naive => route.steps[j].set.iter().copied().collect(),
+                Policy::Naive | Policy::Banker => route.steps[j].set.iter().copied().collect(),
             };
             s.extend(keep_during.iter().copied());
             need.push(s);

@@ -24,7 +24,7 @@ use crate::kernel::reservation::{FleetNet, Policy, RouteNet, RouteRequest};
 use crate::kernel::resources::{ResourceMap, ResourceRoute};
 use crate::kernel::routes::KernelRoutes;
 use crate::kernel::AisleGrid;
-use crate::manoeuvre::cache::{space_caches, SpaceCache};
+use crate::manoeuvre::cache::{CacheSource, LazyCaches};
 use crate::model::fleet::{CarKind, CarTask};
 use crate::model::path::Gear;
 use crate::model::scenario::Scenario;
@@ -127,16 +127,16 @@ struct CarSim {
     planned_epoch: usize,
 }
 
-/// Runs a fleet scenario with the caches computed here.
+/// Runs a fleet scenario, each space's manoeuvre cache built when a car first needs it.
 pub fn simulate_fleet(sc: &Scenario, opts: &FleetOptions) -> Result<FleetRecord, FleetError> {
-    simulate_fleet_with_caches(sc, opts, &space_caches(sc))
+    simulate_fleet_with_caches(sc, opts, &LazyCaches::new())
 }
 
 /// Runs a fleet scenario to the end (every car done, a deadlock, or the time limit).
 pub fn simulate_fleet_with_caches(
     sc: &Scenario,
     opts: &FleetOptions,
-    caches: &[SpaceCache],
+    caches: &dyn CacheSource,
 ) -> Result<FleetRecord, FleetError> {
     let wall = std::time::Instant::now();
     let mut f = Fleet::new(sc, opts, caches)?;
@@ -147,7 +147,7 @@ pub fn simulate_fleet_with_caches(
 pub(super) struct Fleet<'a> {
     sc: &'a Scenario,
     opts: &'a FleetOptions,
-    caches: &'a [SpaceCache],
+    caches: &'a dyn CacheSource,
     map: ResourceMap,
     net: FleetNet,
     template: KernelRoutes,
@@ -171,7 +171,7 @@ impl<'a> Fleet<'a> {
     fn new(
         sc: &'a Scenario,
         opts: &'a FleetOptions,
-        caches: &'a [SpaceCache],
+        caches: &'a dyn CacheSource,
     ) -> Result<Fleet<'a>, FleetError> {
         if sc.cars.is_empty() {
             return Err(FleetError::NoCars);
@@ -391,9 +391,21 @@ impl<'a> Fleet<'a> {
             Some(a) => {
                 let grant = a.net.transitions[0];
                 let taken = a.target.is_some_and(|r| !self.net.is_free(r));
-                let on_parked = self
-                    .net
-                    .missing(grant)
+                // What the car waits for: its grant's missing resources, and under the
+                // banker's policy anything its route claims (a claim on a parked car's
+                // resource can never be met, so the route must change).
+                let mut waits_for = self.net.missing(grant);
+                if self.net.policy() == Policy::Banker {
+                    let mine = &self.cars[i].held;
+                    waits_for.extend(
+                        a.net
+                            .held_after
+                            .iter()
+                            .flatten()
+                            .filter(|r| !mine.contains(r) && !self.net.is_free(**r)),
+                    );
+                }
+                let on_parked = waits_for
                     .iter()
                     .any(|r| self.holder[*r].is_none_or(|h| self.cars[h].parked));
                 taken || (on_parked && self.cars[i].planned_epoch != self.epoch)
@@ -407,6 +419,13 @@ impl<'a> Fleet<'a> {
             self.cars[i].record.waited_s += self.opts.dt_s;
             return false;
         };
+        // Under the banker's policy cars enter in the order they asked: a car that
+        // enters does not overtake one still waiting at the gate or in its space, which
+        // could otherwise be parked in for good by the cars that went past it.
+        if self.net.policy() == Policy::Banker && self.earlier_waiting(i) {
+            self.cars[i].record.waited_s += self.opts.dt_s;
+            return false;
+        }
         if self.fire(i, grant) {
             let c = &mut self.cars[i];
             c.phase = Phase::Moving;
@@ -427,6 +446,9 @@ impl<'a> Fleet<'a> {
 
     /// Fires transition `t` of car `i`'s route and moves the holders; whether it fired.
     fn fire(&mut self, i: usize, t: TransitionId) -> bool {
+        if self.net.policy() == Policy::Banker && self.net.is_enabled(t) && !self.banker_allows(i) {
+            return false;
+        }
         if !self.net.fire(t) {
             return false;
         }
@@ -442,6 +464,61 @@ impl<'a> Fleet<'a> {
         c.held = after;
         c.fired += 1;
         true
+    }
+
+    /// Whether a car that asked to move before car `i` (see [`order`](Self::order)) is
+    /// still waiting for its grant.
+    fn earlier_waiting(&self, i: usize) -> bool {
+        let me = &self.cars[i].task;
+        self.cars.iter().enumerate().any(|(j, o)| {
+            j != i && o.phase == Phase::Waiting && (o.task.arrive_s, j) < (me.arrive_s, i)
+        })
+    }
+
+    /// Whether car `i` may take its next step under the banker's policy: the state after
+    /// it must be safe ([`crate::kernel::banker::safe_order`]) over car `i` and every car
+    /// on its route.
+    fn banker_allows(&self, i: usize) -> bool {
+        use crate::kernel::banker::{safe_order, Claim};
+        let c = &self.cars[i];
+        let Some(after) = c.route.as_ref().and_then(|a| a.net.held_after.get(c.fired)) else {
+            return true;
+        };
+        let after: BTreeSet<usize> = after.iter().copied().collect();
+        let mut free: BTreeSet<usize> = (0..self.holder.len())
+            .filter(|&r| self.net.is_free(r))
+            .collect();
+        for r in after.difference(&c.held) {
+            free.remove(r);
+        }
+        free.extend(c.held.difference(&after).copied());
+        let mut claims = Vec::new();
+        for (j, o) in self.cars.iter().enumerate() {
+            let Some(a) = &o.route else { continue };
+            let (held, next) = if j == i {
+                (after.clone(), o.fired + 1)
+            } else {
+                (o.held.clone(), o.fired)
+            };
+            // Cars not on their routes are left out: an arriving one holds nothing, a
+            // leaving one only its own space, which no other route claims; both plan
+            // again before they ask, in the lot as it then stands.
+            if j != i && o.phase != Phase::Moving {
+                continue;
+            }
+            let sets = a.net.held_after.get(next..).unwrap_or_default();
+            claims.push(Claim {
+                claims: sets.iter().flatten().copied().collect(),
+                keeps: a
+                    .net
+                    .held_after
+                    .last()
+                    .map(|k| k.iter().copied().collect())
+                    .unwrap_or_default(),
+                held,
+            });
+        }
+        safe_order(&claims, &free).is_some()
     }
 
     /// Plans car `i` in the lot as it stands and adds the route to the net; whether

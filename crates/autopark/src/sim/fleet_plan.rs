@@ -4,7 +4,7 @@
 
 use crate::collision::World;
 use crate::kernel::routes::KernelRoutes;
-use crate::manoeuvre::cache::SpaceCache;
+use crate::manoeuvre::cache::CacheSource;
 use crate::model::path::Path;
 use crate::model::scenario::Scenario;
 use crate::model::vehicle::Pose;
@@ -27,7 +27,7 @@ pub(super) fn plan_arrival(
     template: &KernelRoutes,
     sc: &Scenario,
     world: &World,
-    caches: &[SpaceCache],
+    caches: &dyn CacheSource,
     start: Pose,
     occupied: &BTreeMap<String, bool>,
     seed: u64,
@@ -36,7 +36,7 @@ pub(super) fn plan_arrival(
     let mut cfg = OptimiserConfig::from_scenario(sc);
     cfg.seed = seed;
     let (routes, planned) =
-        crate::planning::plan(&mut source, sc, world, &caches, start, occupied, &cfg);
+        crate::planning::plan(&mut source, sc, world, caches, start, occupied, &cfg);
     match planned {
         Ok(p) => Ok(Planned {
             path: p.path,
@@ -60,7 +60,7 @@ const LEAVE_ENTRY_EXPANSIONS: usize = 4_000;
 pub(super) fn plan_departure(
     sc: &Scenario,
     world: &World,
-    caches: &[SpaceCache],
+    caches: &dyn CacheSource,
     space: &str,
     exit: Pose,
 ) -> Result<Planned, String> {
@@ -72,9 +72,9 @@ pub(super) fn plan_departure(
             .map_or(f64::INFINITY, |p| p.length)
     };
     let checker = sc.checker(world);
-    let mut entries: Vec<(f64, &(Pose, Path))> = caches
+    let own = caches.caches(sc, &[space.to_string()]);
+    let mut entries: Vec<(f64, &(Pose, Path))> = own
         .iter()
-        .filter(|c| c.space == space)
         .flat_map(|c| c.entries.iter())
         .map(|e| (rs_len(e.0), e))
         .collect();

@@ -107,7 +107,13 @@ impl Fleet<'_> {
             .cars
             .iter()
             .any(|c| matches!(c.phase, Phase::Moving | Phase::NotYet));
-        if active {
+        // A waiting car that has not planned since the lot last changed (a car parked
+        // or left) may find a grantable route now.
+        let replans_due = self
+            .cars
+            .iter()
+            .any(|c| c.phase == Phase::Waiting && c.planned_epoch != self.epoch);
+        if active || replans_due {
             return false;
         }
         for i in 0..self.cars.len() {
