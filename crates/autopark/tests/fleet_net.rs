@@ -91,3 +91,56 @@ fn grant_takes_the_whole_route_and_steps_give_back() {
     assert!(net.fire(t(&net, "finish_A_v0")));
     assert!(net.is_enabled(grant_b));
 }
+
+/// The corridor net made repetitive (`recycle_c`: a finished car comes back to `Out_c`),
+/// so that its only dead markings are real deadlocks, not "every car done".
+fn cyclic(policy: Policy) -> petri::Net {
+    let fleet = corridor(policy);
+    let mut net = fleet.net().clone();
+    for car in ["A", "B"] {
+        let done = net.place_id(&format!("Done_{car}_v0")).unwrap();
+        let out = net.place_id(&format!("Out_{car}")).unwrap();
+        let t = net.add_transition(&format!("recycle_{car}")).unwrap();
+        net.add_arc_in(done, t, 1).unwrap();
+        net.add_arc_out(t, out, 1).unwrap();
+    }
+    net
+}
+
+#[test]
+fn the_engines_deadlock_report_and_siphons_explain_the_naive_deadlock() {
+    use petri::DeadlockReport;
+    // Naive: the engine's bounded search returns the firing sequence to the head-on
+    // marking, and in that marking a minimal siphon is empty (an S3PR deadlocks exactly
+    // when a siphon can be emptied, Ezpeleta et al. 1995): the cells' free places and
+    // the cars' waiting-for-a-cell progress places.
+    let naive = cyclic(Policy::Naive);
+    let DeadlockReport::Deadlock { trace, .. } = naive.deadlock_report(100_000).unwrap() else {
+        panic!("the naive corridor must deadlock");
+    };
+    assert!(trace.shortest);
+    assert_eq!(trace.labels.first().map(String::as_str), Some("arrive_A"));
+    let dead = trace.markings.last().unwrap();
+    // The shortest: A drives in to cell 2, B enters at cell 3; each needs the other's.
+    assert_eq!(
+        trace.labels.join(" "),
+        "arrive_A grant_A_v0 A_v0_t1 A_v0_t2 A_v0_t3 A_v0_t4 arrive_B grant_B_v0"
+    );
+    for k in [2, 3] {
+        assert_eq!(dead.tokens(naive.place_id(&format!("R_C{k}")).unwrap()), 0);
+    }
+    let siphons = naive.minimal_siphons();
+    assert!(siphons.exact);
+    let emptied = siphons
+        .value
+        .iter()
+        .find(|s| s.iter().all(|&p| dead.tokens(p) == 0))
+        .expect("an emptied minimal siphon at the deadlock");
+    assert!(naive.is_siphon(emptied));
+    // Reservation: the complete graph of the cyclic net has no dead marking at all.
+    let reserved = cyclic(Policy::Reservation);
+    match reserved.deadlock_report(100_000).unwrap() {
+        DeadlockReport::NoDeadlock { markings } => assert!(markings > 10, "{markings}"),
+        other => panic!("reservation corridor: {other:?}"),
+    }
+}
