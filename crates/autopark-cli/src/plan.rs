@@ -5,7 +5,7 @@ use crate::plot::{bounds, draw_lot, init_font, size_for};
 use crate::plot::{car_outline, pe};
 use anyhow::{bail, Context, Result};
 use autopark::io::run_record::{SegmentRecord, VehicleRecord, WorldRecord};
-use autopark::manoeuvre::cache::space_caches;
+use autopark::manoeuvre::cache::LazyCaches;
 use autopark::model::lot_state::LotState;
 use autopark::model::path::Gear;
 use autopark::model::scenario::Scenario;
@@ -123,9 +123,8 @@ pub fn run(args: Args) -> Result<()> {
     let cfg = config(&args, &sc)?;
     let lot = LotState::new(&sc);
     let mut source = crate::run::route_source(&sc)?;
-    let t0 = std::time::Instant::now();
-    let caches = space_caches(&sc);
-    let t_caches = t0.elapsed().as_secs_f64() * 1e3;
+    // Built for the spaces the kernel's routes lead to, when the plan first needs them.
+    let caches = LazyCaches::new();
     let world = lot.world(&sc);
     let t1 = std::time::Instant::now();
     // As the simulator plans: the kernel's routes, with hybrid A* connections where
@@ -185,7 +184,10 @@ pub fn run(args: Args) -> Result<()> {
             cfg.generations
         );
     }
-    println!("time         caches {t_caches:.1} ms, GA {t_plan:.1} ms");
+    let (computed, moved) = caches.computed_and_moved();
+    println!(
+        "time         {t_plan:.1} ms (kernel routes, {computed} manoeuvre caches computed and {moved} moved, GA)"
+    );
     println!(
         "wrote        {}/plan.json, history.csv, plan.png, convergence.png",
         args.out.display()
