@@ -44,8 +44,26 @@ pub struct ReachabilityGraph {
     expanded: usize,
     truncated_at: Option<usize>,
     transition_count: usize,
+    /// Markings by the hash of their tokens: the newest marking with that hash, older
+    /// ones chained through `same_hash`. The tokens are stored once, in `markings`: a
+    /// map keyed by the token vectors would hold a second copy of every marking, which
+    /// for a net of many places (a garage's) is most of the graph's memory.
     #[serde(skip)]
-    index: HashMap<Vec<u32>, usize, BuildHasherDefault<FxHasher>>,
+    index: HashMap<u64, usize, BuildHasherDefault<FxHasher>>,
+    /// Per marking, the next older marking with the same hash (`usize::MAX`: none).
+    #[serde(skip)]
+    same_hash: Vec<usize>,
+}
+
+/// The hash of a token vector (two tokens per word, then the length).
+fn token_hash(tokens: &[u32]) -> u64 {
+    let mut h = FxHasher::default();
+    for pair in tokens.chunks(2) {
+        let hi = pair.get(1).copied().unwrap_or(0);
+        h.add(u64::from(pair[0]) | (u64::from(hi) << 32));
+    }
+    h.add(tokens.len() as u64);
+    h.finish()
 }
 
 /// A fast non-cryptographic hasher for token vectors (the Fx hash used by rustc):
@@ -156,8 +174,9 @@ impl Net {
             truncated_at: None,
             transition_count: transitions.len(),
             index: HashMap::default(),
+            same_hash: Vec::new(),
         };
-        g.index.insert(m0.as_slice().to_vec(), 0);
+        g.remember(0);
 
         let mut stamp = vec![usize::MAX; transitions.len()];
         let mut candidates: Vec<usize> = Vec::new();
@@ -194,8 +213,8 @@ impl Net {
                     continue;
                 }
                 Net::apply_into(&current, tr, &mut next);
-                let to = match g.index.get(next.as_slice()) {
-                    Some(&j) => j,
+                let to = match g.find(&next) {
+                    Some(j) => j,
                     None => {
                         if g.markings.len() >= max_markings {
                             g.truncated_at = Some(max_markings);
@@ -204,8 +223,8 @@ impl Net {
                             break 'search;
                         }
                         let j = g.markings.len();
-                        g.index.insert(next.clone(), j);
                         g.markings.push(Marking::new(next.clone()));
+                        g.remember(j);
                         g.parent.push(Some((i, TransitionId(t))));
                         g.depth.push(depth + 1);
                         j
@@ -226,6 +245,29 @@ impl Net {
 }
 
 impl ReachabilityGraph {
+    /// Indexes marking `j` (the last one pushed) by its hash.
+    fn remember(&mut self, j: usize) {
+        let Some(m) = self.markings.get(j) else {
+            return;
+        };
+        let older = self.index.insert(token_hash(m.as_slice()), j);
+        self.same_hash.push(older.unwrap_or(usize::MAX));
+    }
+
+    /// The index of the marking with these tokens, if it was reached.
+    fn find(&self, tokens: &[u32]) -> Option<usize> {
+        let mut j = *self.index.get(&token_hash(tokens))?;
+        loop {
+            if self.markings.get(j)?.as_slice() == tokens {
+                return Some(j);
+            }
+            j = *self.same_hash.get(j)?;
+            if j == usize::MAX {
+                return None;
+            }
+        }
+    }
+
     /// Reachable markings in discovery order; index 0 is M0.
     pub fn markings(&self) -> &[Marking] {
         &self.markings
@@ -238,7 +280,7 @@ impl ReachabilityGraph {
 
     /// Index of a marking, if it was reached.
     pub fn index_of(&self, marking: &Marking) -> Option<usize> {
-        self.index.get(marking.as_slice()).copied()
+        self.find(marking.as_slice())
     }
 
     /// Number of markings found.
