@@ -302,6 +302,7 @@ impl<'a> Fleet<'a> {
 
     fn run(&mut self) {
         let order = self.order();
+        let mut tick: u64 = 0;
         loop {
             if self.cars.iter().all(|c| c.phase == Phase::Done) {
                 break;
@@ -344,7 +345,9 @@ impl<'a> Fleet<'a> {
                 }
                 break;
             }
-            self.t += self.opts.dt_s;
+            // Times as tick x dt, not a running sum: no drift in the records.
+            tick += 1;
+            self.t = tick as f64 * self.opts.dt_s;
         }
     }
 
