@@ -9,12 +9,10 @@ use autopark::model::scenario::Scenario;
 use autopark::sim::fleet::{simulate_fleet, FleetOptions};
 use std::path::Path;
 
-/// Runs the fleet of `sc` and writes its record; `naive` takes resources step by step.
-pub fn run_fleet(sc: &Scenario, out: &Path, naive: bool) -> Result<FleetRecord> {
+/// Runs the fleet of `sc` with `policy` and writes its record.
+pub fn run_fleet(sc: &Scenario, out: &Path, policy: Policy) -> Result<FleetRecord> {
     let mut opts = FleetOptions::from_scenario(sc);
-    if naive {
-        opts.policy = Policy::Naive;
-    }
+    opts.policy = policy;
     let record = simulate_fleet(sc, &opts).context("fleet simulation")?;
     write_fleet(&record, out)?;
     Ok(record)
@@ -86,8 +84,8 @@ pub fn print_fleet(r: &FleetRecord, out: &Path) {
 
 /// `autopark run` for a fleet: exit status 1 unless every car parked or left without
 /// contact.
-pub fn run(sc: &Scenario, out: &Path, naive: bool) -> Result<()> {
-    let r = run_fleet(sc, out, naive)?;
+pub fn run(sc: &Scenario, out: &Path, policy: Policy) -> Result<()> {
+    let r = run_fleet(sc, out, policy)?;
     print_fleet(&r, out);
     if !r.all_done {
         bail!(

@@ -18,6 +18,9 @@ pub struct Args {
     /// Take resources step by step (the naive policy) instead of whole routes.
     #[arg(long)]
     no_reservation: bool,
+    /// Step by step with the banker's safety check (deadlock-free).
+    #[arg(long, conflicts_with = "no_reservation")]
+    banker: bool,
     /// Output directory.
     #[arg(long, default_value = "out/fleet-batch")]
     out: PathBuf,
@@ -28,7 +31,9 @@ pub fn run(args: Args) -> Result<()> {
     if !(1..=MAX_FLEET_RUNS).contains(&args.runs) {
         anyhow::bail!("--runs {}: must lie in 1..={MAX_FLEET_RUNS}", args.runs);
     }
-    let policy = if args.no_reservation {
+    let policy = if args.banker {
+        Policy::Banker
+    } else if args.no_reservation {
         Policy::Naive
     } else {
         Policy::Reservation

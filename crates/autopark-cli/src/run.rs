@@ -34,6 +34,10 @@ pub struct RunArgs {
     /// a car's whole route (the naive policy, which can deadlock).
     #[arg(long)]
     no_reservation: bool,
+    /// Fleet scenarios: take resources step by step, each step granted only when the
+    /// state stays safe (Dijkstra's banker's algorithm; deadlock-free).
+    #[arg(long, conflicts_with = "no_reservation")]
+    banker: bool,
 }
 
 /// Arguments of `autopark demo`.
@@ -135,10 +139,17 @@ pub fn run(args: RunArgs) -> Result<()> {
     }
     args.plant.apply(&mut sc)?;
     if !sc.cars.is_empty() {
-        return crate::fleet::run(&sc, &args.out, args.no_reservation);
+        let policy = if args.banker {
+            autopark::kernel::reservation::Policy::Banker
+        } else if args.no_reservation {
+            autopark::kernel::reservation::Policy::Naive
+        } else {
+            autopark::kernel::reservation::Policy::Reservation
+        };
+        return crate::fleet::run(&sc, &args.out, policy);
     }
-    if args.no_reservation {
-        anyhow::bail!("--no-reservation is for scenarios with [[cars]]");
+    if args.no_reservation || args.banker {
+        anyhow::bail!("--no-reservation and --banker are for scenarios with [[cars]]");
     }
     let mut ctrl = crate::files::controller(args.controller.as_deref(), Some(&sc))?;
     let r = run_scenario(&sc, &mut ctrl, &args.out, !args.plant.no_guard)?;

@@ -7,7 +7,13 @@ use autopark::sim::fleet_batch::{lot, run_batch, variation, ROW_SIZES};
 
 #[test]
 fn a_small_seeded_batch_is_clean() {
-    let (rows, s) = run_batch(8, 3, Policy::Reservation).expect("batch");
+    for policy in [Policy::Reservation, Policy::Banker] {
+        small_batch(policy);
+    }
+}
+
+fn small_batch(policy: Policy) {
+    let (rows, s) = run_batch(8, 3, policy).expect("batch");
     assert_eq!(rows.len(), 8);
     assert_eq!(s.collisions, 0);
     assert_eq!(s.deadlocks, 0);

@@ -62,8 +62,17 @@ fn poses_at(sc: &Scenario, r: &FleetRecord, t: f64) -> Vec<(String, Pose, bool)>
 
 #[test]
 fn reservation_parks_and_leaves_every_car_without_contact_or_deadlock() {
+    clean_run(Policy::Reservation);
+}
+
+#[test]
+fn banker_parks_and_leaves_every_car_without_contact_or_deadlock() {
+    clean_run(Policy::Banker);
+}
+
+fn clean_run(policy: Policy) {
     let sc = swap();
-    let r = run(&sc, Policy::Reservation);
+    let r = run(&sc, policy);
     assert_eq!(r.deadlocks, 0);
     assert_eq!(r.collisions, 0);
     assert!(r.all_done, "{:#?}", r.cars);
@@ -109,8 +118,14 @@ fn reservation_parks_and_leaves_every_car_without_contact_or_deadlock() {
 
 #[test]
 fn every_moving_footprint_lies_in_resources_its_car_alone_holds() {
+    for policy in [Policy::Reservation, Policy::Banker] {
+        footprints_in_held_resources(policy);
+    }
+}
+
+fn footprints_in_held_resources(policy: Policy) {
     let sc = swap();
-    let r = run(&sc, Policy::Reservation);
+    let r = run(&sc, policy);
     let mut free = sc.clone();
     free.spaces.iter_mut().for_each(|s| s.occupied = false);
     free.cars.clear();
@@ -163,6 +178,20 @@ fn naive_policy_deadlocks_head_on() {
         .collect();
     assert!(stuck.contains(&"A") && stuck.contains(&"L1"), "{stuck:?}");
     assert!(r.events.iter().any(|e| e.kind == "deadlock"));
+}
+
+#[test]
+fn the_banker_lets_cars_in_earlier_than_whole_route_reservation() {
+    let sc = swap();
+    let whole = run(&sc, Policy::Reservation);
+    let banker = run(&sc, Policy::Banker);
+    assert!(
+        banker.end_s < whole.end_s,
+        "{} vs {}",
+        banker.end_s,
+        whole.end_s
+    );
+    assert!(banker.waited_p95_s < whole.waited_p95_s);
 }
 
 #[test]

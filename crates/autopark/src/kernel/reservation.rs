@@ -44,6 +44,9 @@ pub enum Policy {
     Reservation,
     /// Step by step as the car goes (`--no-reservation`; can deadlock).
     Naive,
+    /// Step by step, each taking step granted only when the state stays safe in the
+    /// sense of Dijkstra's banker's algorithm (`--banker`; see `sim::fleet`).
+    Banker,
 }
 
 /// A car's route in the net.
@@ -182,7 +185,7 @@ impl FleetNet {
             ahead.extend(route.steps[j].set.iter().copied());
             let mut s: BTreeSet<usize> = match self.policy {
                 Policy::Reservation => ahead.clone(),
-                Policy::Naive => route.steps[j].set.iter().copied().collect(),
+                Policy::Naive | Policy::Banker => route.steps[j].set.iter().copied().collect(),
             };
             s.extend(keep_during.iter().copied());
             need.push(s);

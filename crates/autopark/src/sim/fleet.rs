@@ -33,6 +33,7 @@ use crate::model::world::World;
 use petri::{PlaceId, TransitionId};
 use std::collections::{BTreeMap, BTreeSet};
 
+mod banker;
 mod motion;
 
 /// Time a car stands at a gear change (steering at standstill), s.
@@ -392,13 +393,13 @@ impl<'a> Fleet<'a> {
                     && self.cars[i].planned_epoch != self.epoch
             }
             Some(a) => {
-                let grant = a.net.transitions[0];
                 let taken = a.target.is_some_and(|r| !self.net.is_free(r));
-                let on_parked = self
-                    .net
-                    .missing(grant)
-                    .iter()
-                    .any(|r| self.holder[*r].is_none_or(|h| self.cars[h].parked));
+                // Any resource of the route held for good (a parked car, a car not in
+                // the fleet): the route can never be driven.
+                let on_parked = a.net.held_after.iter().flatten().any(|r| {
+                    !self.net.is_free(*r)
+                        && self.holder[*r].is_none_or(|h| h != i && self.cars[h].parked)
+                });
                 taken || (on_parked && self.cars[i].planned_epoch != self.epoch)
             }
         };
@@ -430,6 +431,9 @@ impl<'a> Fleet<'a> {
 
     /// Fires transition `t` of car `i`'s route and moves the holders; whether it fired.
     fn fire(&mut self, i: usize, t: TransitionId) -> bool {
+        if self.opts.policy == Policy::Banker && !self.banker_allows(i) {
+            return false;
+        }
         if !self.net.fire(t) {
             return false;
         }
