@@ -15,9 +15,6 @@ pub fn run_fleet(sc: &Scenario, out: &Path, policy: Policy) -> Result<FleetRecor
     opts.policy = policy;
     let record = simulate_fleet(sc, &opts).context("fleet simulation")?;
     write_fleet(&record, out)?;
-    let html = out.join("report.html");
-    std::fs::write(&html, crate::fleet_report::render(sc, &record)?)
-        .with_context(|| format!("writing {}", html.display()))?;
     Ok(record)
 }
 
@@ -82,10 +79,7 @@ pub fn print_fleet(r: &FleetRecord, out: &Path) {
         r.waited_p50_s, r.waited_p95_s, r.throughput_per_h, r.end_s
     );
     println!("wall time   {:.0} ms", r.wall_ms);
-    println!(
-        "wrote       {}/run.json, trajectory.csv, report.html",
-        out.display()
-    );
+    println!("wrote       {}/run.json, trajectory.csv", out.display());
 }
 
 /// `autopark run` for a fleet: exit status 1 unless every car parked or left without

@@ -7,7 +7,6 @@ mod drive;
 mod files;
 mod fleet;
 mod fleet_batch;
-mod fleet_report;
 mod fuzzy_cmd;
 mod net;
 mod paper;

@@ -34,9 +34,6 @@ fn garage_swap_runs_with_and_without_reservation() {
         }
         assert_eq!(c["collisions"], 0);
     }
-    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
-    assert!(html.contains("\"R_S2\"") && html.contains("\"L1\""));
-    assert!(!html.contains("/*FLEET_DATA*/"));
     let csv = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
     assert!(csv.starts_with("t,car,x,y,theta,v,gear\n"));
     assert!(csv
