@@ -7,7 +7,9 @@ mod drive;
 mod files;
 mod fleet;
 mod fleet_batch;
+mod fleet_report;
 mod fuzzy_cmd;
+mod lot_gen;
 mod net;
 mod paper;
 mod paper_real_car;
@@ -67,6 +69,8 @@ enum Command {
     TpcapScore(tpcap_score::Args),
     /// Write seeded random hard cases (tight parallel, perpendicular and angled spaces) as TPCAP files.
     TpcapGen(tpcap_gen::Args),
+    /// Write a seeded garage (rows of parallel, perpendicular or angled spaces) as a scenario file.
+    LotGen(lot_gen::Args),
     /// Compare steering laws on the same plans and cars; write track_bench.csv, summary.json, tracking.png.
     TrackBench(track_bench::Args),
     /// Run seeded random multi-car lots (many cars, the reservation net); write fleet_batch.csv, summary.json.
@@ -101,6 +105,7 @@ fn main() {
         Command::TrackBench(a) => track_bench::run(a),
         Command::TpcapScore(a) => tpcap_score::run(a),
         Command::TpcapGen(a) => tpcap_gen::run(a),
+        Command::LotGen(a) => lot_gen::run(a),
         Command::FleetBatch(a) => fleet_batch::run(a),
     };
     if let Err(e) = result {

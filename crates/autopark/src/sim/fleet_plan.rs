@@ -36,7 +36,7 @@ pub(super) fn plan_arrival(
     let mut cfg = OptimiserConfig::from_scenario(sc);
     cfg.seed = seed;
     let (routes, planned) =
-        crate::planning::plan(&mut source, sc, world, caches, start, occupied, &cfg);
+        crate::planning::plan(&mut source, sc, world, &caches, start, occupied, &cfg);
     match planned {
         Ok(p) => Ok(Planned {
             path: p.path,

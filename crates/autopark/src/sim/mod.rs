@@ -19,6 +19,7 @@ mod events;
 pub mod fleet;
 pub mod fleet_batch;
 mod fleet_plan;
+pub mod lot_gen;
 pub mod tpcap;
 pub mod tpcap_gen;
 pub mod tpcap_score;
