@@ -86,6 +86,15 @@ fn clean_run(policy: Policy) {
         assert_eq!(c.collisions, 0);
         assert!(c.length_m > 5.0, "{c:?}");
     }
+    // Re-planning still works, now when another car takes the space or the way: B's
+    // first route needs S3's box, where A parks; B plans again and parks elsewhere.
+    let b = r.cars.iter().find(|c| c.id == "B").unwrap();
+    assert!(b.replans >= 1, "{b:?}");
+    assert_ne!(b.space.as_deref(), Some("S3"));
+    assert!(r
+        .events
+        .iter()
+        .any(|e| e.kind == "replan" && e.detail.starts_with("B:")));
     // Contacts again, from the trajectories alone: every pair of cars in the lot with
     // zero margin, and every moving car against the static world (the parked cars that
     // are not in the fleet as their spaces).
