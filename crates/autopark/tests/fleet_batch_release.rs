@@ -1,7 +1,6 @@
 //! 1000 seeded random multi-car lots with the reservation policy: 0 contacts, 0
 //! deadlocks; at most 1 % of the cars not done (a plan not found is the planner's
-//! limit, not the net's: 5 of 5883 at seed 1). Release only (11 minutes while two other
-//! builds shared the two cores);
+//! limit, not the net's: 5 of 5883 at seed 1). Release only (286 s on two shared cores);
 //! `.ci/run` runs it. Prints the figures docs/fleet.md quotes.
 #![cfg(not(debug_assertions))]
 
