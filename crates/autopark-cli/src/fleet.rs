@@ -9,17 +9,7 @@ use autopark::model::scenario::Scenario;
 use autopark::sim::fleet::{simulate_fleet, FleetOptions};
 use std::path::Path;
 
-/// The policy the flags ask for: whole routes unless `--no-reservation` (step by step)
-/// or `--banker` (step by step while every car could still finish).
-pub fn policy(no_reservation: bool, banker: bool) -> Policy {
-    match (no_reservation, banker) {
-        (true, _) => Policy::Naive,
-        (false, true) => Policy::Banker,
-        (false, false) => Policy::Reservation,
-    }
-}
-
-/// Runs the fleet of `sc` under `policy` and writes its record.
+/// Runs the fleet of `sc` with `policy` and writes its record.
 pub fn run_fleet(sc: &Scenario, out: &Path, policy: Policy) -> Result<FleetRecord> {
     let mut opts = FleetOptions::from_scenario(sc);
     opts.policy = policy;

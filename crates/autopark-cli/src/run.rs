@@ -34,8 +34,8 @@ pub struct RunArgs {
     /// a car's whole route (the naive policy, which can deadlock).
     #[arg(long)]
     no_reservation: bool,
-    /// Fleet scenarios: take resources step by step, each step only if every car could
-    /// still finish (the banker's algorithm: deadlock-free, and cars follow each other).
+    /// Fleet scenarios: take resources step by step, each step granted only when the
+    /// state stays safe (Dijkstra's banker's algorithm; deadlock-free).
     #[arg(long, conflicts_with = "no_reservation")]
     banker: bool,
 }
@@ -139,7 +139,13 @@ pub fn run(args: RunArgs) -> Result<()> {
     }
     args.plant.apply(&mut sc)?;
     if !sc.cars.is_empty() {
-        let policy = crate::fleet::policy(args.no_reservation, args.banker);
+        let policy = if args.banker {
+            autopark::kernel::reservation::Policy::Banker
+        } else if args.no_reservation {
+            autopark::kernel::reservation::Policy::Naive
+        } else {
+            autopark::kernel::reservation::Policy::Reservation
+        };
         return crate::fleet::run(&sc, &args.out, policy);
     }
     if args.no_reservation || args.banker {

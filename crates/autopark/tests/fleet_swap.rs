@@ -62,21 +62,17 @@ fn poses_at(sc: &Scenario, r: &FleetRecord, t: f64) -> Vec<(String, Pose, bool)>
 
 #[test]
 fn reservation_parks_and_leaves_every_car_without_contact_or_deadlock() {
-    let sc = swap();
-    every_car_done_without_contact(&sc, &run(&sc, Policy::Reservation));
+    clean_run(Policy::Reservation);
 }
 
 #[test]
 fn banker_parks_and_leaves_every_car_without_contact_or_deadlock() {
-    let sc = swap();
-    let r = run(&sc, Policy::Banker);
-    every_car_done_without_contact(&sc, &r);
-    footprints_in_resources_their_car_alone_holds(&sc, &r);
+    clean_run(Policy::Banker);
 }
 
-/// Every car parked or left, no deadlock, no contact: in the record, and again from the
-/// trajectories alone.
-fn every_car_done_without_contact(sc: &Scenario, r: &FleetRecord) {
+fn clean_run(policy: Policy) {
+    let sc = swap();
+    let r = run(&sc, policy);
     assert_eq!(r.deadlocks, 0);
     assert_eq!(r.collisions, 0);
     assert!(r.all_done, "{:#?}", r.cars);
@@ -90,6 +86,15 @@ fn every_car_done_without_contact(sc: &Scenario, r: &FleetRecord) {
         assert_eq!(c.collisions, 0);
         assert!(c.length_m > 5.0, "{c:?}");
     }
+    // Re-planning still works, now when another car takes the space or the way: B's
+    // first route needs S3's box, where A parks; B plans again and parks elsewhere.
+    let b = r.cars.iter().find(|c| c.id == "B").unwrap();
+    assert!(b.replans >= 1, "{b:?}");
+    assert_ne!(b.space.as_deref(), Some("S3"));
+    assert!(r
+        .events
+        .iter()
+        .any(|e| e.kind == "replan" && e.detail.starts_with("B:")));
     // Contacts again, from the trajectories alone: every pair of cars in the lot with
     // zero margin, and every moving car against the static world (the parked cars that
     // are not in the fleet as their spaces).
@@ -100,7 +105,7 @@ fn every_car_done_without_contact(sc: &Scenario, r: &FleetRecord) {
     assert!(times.len() > 500, "{} steps", times.len());
     for t in times {
         let t = t as f64 / 1e6;
-        let cars = poses_at(sc, r, t);
+        let cars = poses_at(&sc, &r, t);
         for (a, (ida, pa, moving)) in cars.iter().enumerate() {
             let fa = sc.vehicle.footprint(*pa);
             if *moving {
@@ -122,16 +127,19 @@ fn every_car_done_without_contact(sc: &Scenario, r: &FleetRecord) {
 
 #[test]
 fn every_moving_footprint_lies_in_resources_its_car_alone_holds() {
-    let sc = swap();
-    footprints_in_resources_their_car_alone_holds(&sc, &run(&sc, Policy::Reservation));
+    for policy in [Policy::Reservation, Policy::Banker] {
+        footprints_in_held_resources(policy);
+    }
 }
 
-fn footprints_in_resources_their_car_alone_holds(sc: &Scenario, r: &FleetRecord) {
+fn footprints_in_held_resources(policy: Policy) {
+    let sc = swap();
+    let r = run(&sc, policy);
     let mut free = sc.clone();
     free.spaces.iter_mut().for_each(|s| s.occupied = false);
     free.cars.clear();
     let kernel = KernelRoutes::new(&free).expect("kernel");
-    let map = ResourceMap::new(sc, kernel.kernel().lot().grid());
+    let map = ResourceMap::new(&sc, kernel.kernel().lot().grid());
     let names: Vec<&str> = map.resources().iter().map(|r| r.name.as_str()).collect();
     assert_eq!(r.resources, names);
     let mut checked = 0;
@@ -179,6 +187,20 @@ fn naive_policy_deadlocks_head_on() {
         .collect();
     assert!(stuck.contains(&"A") && stuck.contains(&"L1"), "{stuck:?}");
     assert!(r.events.iter().any(|e| e.kind == "deadlock"));
+}
+
+#[test]
+fn the_banker_lets_cars_in_earlier_than_whole_route_reservation() {
+    let sc = swap();
+    let whole = run(&sc, Policy::Reservation);
+    let banker = run(&sc, Policy::Banker);
+    assert!(
+        banker.end_s < whole.end_s,
+        "{} vs {}",
+        banker.end_s,
+        whole.end_s
+    );
+    assert!(banker.waited_p95_s < whole.waited_p95_s);
 }
 
 #[test]

@@ -21,7 +21,8 @@
 //! its own, so that step is enabled, and taking it keeps the state safe (the same order
 //! still works). So some car can always move: no deadlock is reachable. The claims are
 //! exact (the planned route's sets), so the check is only as conservative as the
-//! routes; a car re-planned gets new claims before it asks again.
+//! routes; a car re-planned gets new claims before it asks again. The fleet's glue,
+//! which gathers the claims of the cars on their routes, is `sim::fleet::banker`.
 
 use std::collections::BTreeSet;
 

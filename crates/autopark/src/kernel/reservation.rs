@@ -44,9 +44,8 @@ pub enum Policy {
     Reservation,
     /// Step by step as the car goes (`--no-reservation`; can deadlock).
     Naive,
-    /// Step by step, each step taken only if the state stays safe (Habermann's
-    /// banker's algorithm, [`crate::kernel::banker`]; `--policy banker`): deadlock-free,
-    /// and cars follow one another into an aisle.
+    /// Step by step, each taking step granted only when the state stays safe in the
+    /// sense of Dijkstra's banker's algorithm (`--banker`; see `sim::fleet`).
     Banker,
 }
 

@@ -33,6 +33,7 @@ use crate::model::world::World;
 use petri::{PlaceId, TransitionId};
 use std::collections::{BTreeMap, BTreeSet};
 
+mod banker;
 mod motion;
 
 /// Time a car stands at a gear change (steering at standstill), s.
@@ -302,6 +303,7 @@ impl<'a> Fleet<'a> {
 
     fn run(&mut self) {
         let order = self.order();
+        let mut tick: u64 = 0;
         loop {
             if self.cars.iter().all(|c| c.phase == Phase::Done) {
                 break;
@@ -344,7 +346,9 @@ impl<'a> Fleet<'a> {
                 }
                 break;
             }
-            self.t += self.opts.dt_s;
+            // Times as tick x dt, not a running sum: no drift in the records.
+            tick += 1;
+            self.t = tick as f64 * self.opts.dt_s;
         }
     }
 
@@ -389,25 +393,13 @@ impl<'a> Fleet<'a> {
                     && self.cars[i].planned_epoch != self.epoch
             }
             Some(a) => {
-                let grant = a.net.transitions[0];
                 let taken = a.target.is_some_and(|r| !self.net.is_free(r));
-                // What the car waits for: its grant's missing resources, and under the
-                // banker's policy anything its route claims (a claim on a parked car's
-                // resource can never be met, so the route must change).
-                let mut waits_for = self.net.missing(grant);
-                if self.net.policy() == Policy::Banker {
-                    let mine = &self.cars[i].held;
-                    waits_for.extend(
-                        a.net
-                            .held_after
-                            .iter()
-                            .flatten()
-                            .filter(|r| !mine.contains(r) && !self.net.is_free(**r)),
-                    );
-                }
-                let on_parked = waits_for
-                    .iter()
-                    .any(|r| self.holder[*r].is_none_or(|h| self.cars[h].parked));
+                // Any resource of the route held for good (a parked car, a car not in
+                // the fleet): the route can never be driven.
+                let on_parked = a.net.held_after.iter().flatten().any(|r| {
+                    !self.net.is_free(*r)
+                        && self.holder[*r].is_none_or(|h| h != i && self.cars[h].parked)
+                });
                 taken || (on_parked && self.cars[i].planned_epoch != self.epoch)
             }
         };
@@ -419,13 +411,6 @@ impl<'a> Fleet<'a> {
             self.cars[i].record.waited_s += self.opts.dt_s;
             return false;
         };
-        // Under the banker's policy cars enter in the order they asked: a car that
-        // enters does not overtake one still waiting at the gate or in its space, which
-        // could otherwise be parked in for good by the cars that went past it.
-        if self.net.policy() == Policy::Banker && self.earlier_waiting(i) {
-            self.cars[i].record.waited_s += self.opts.dt_s;
-            return false;
-        }
         if self.fire(i, grant) {
             let c = &mut self.cars[i];
             c.phase = Phase::Moving;
@@ -446,7 +431,7 @@ impl<'a> Fleet<'a> {
 
     /// Fires transition `t` of car `i`'s route and moves the holders; whether it fired.
     fn fire(&mut self, i: usize, t: TransitionId) -> bool {
-        if self.net.policy() == Policy::Banker && self.net.is_enabled(t) && !self.banker_allows(i) {
+        if self.opts.policy == Policy::Banker && !self.banker_allows(i) {
             return false;
         }
         if !self.net.fire(t) {
@@ -464,61 +449,6 @@ impl<'a> Fleet<'a> {
         c.held = after;
         c.fired += 1;
         true
-    }
-
-    /// Whether a car that asked to move before car `i` (see [`order`](Self::order)) is
-    /// still waiting for its grant.
-    fn earlier_waiting(&self, i: usize) -> bool {
-        let me = &self.cars[i].task;
-        self.cars.iter().enumerate().any(|(j, o)| {
-            j != i && o.phase == Phase::Waiting && (o.task.arrive_s, j) < (me.arrive_s, i)
-        })
-    }
-
-    /// Whether car `i` may take its next step under the banker's policy: the state after
-    /// it must be safe ([`crate::kernel::banker::safe_order`]) over car `i` and every car
-    /// on its route.
-    fn banker_allows(&self, i: usize) -> bool {
-        use crate::kernel::banker::{safe_order, Claim};
-        let c = &self.cars[i];
-        let Some(after) = c.route.as_ref().and_then(|a| a.net.held_after.get(c.fired)) else {
-            return true;
-        };
-        let after: BTreeSet<usize> = after.iter().copied().collect();
-        let mut free: BTreeSet<usize> = (0..self.holder.len())
-            .filter(|&r| self.net.is_free(r))
-            .collect();
-        for r in after.difference(&c.held) {
-            free.remove(r);
-        }
-        free.extend(c.held.difference(&after).copied());
-        let mut claims = Vec::new();
-        for (j, o) in self.cars.iter().enumerate() {
-            let Some(a) = &o.route else { continue };
-            let (held, next) = if j == i {
-                (after.clone(), o.fired + 1)
-            } else {
-                (o.held.clone(), o.fired)
-            };
-            // Cars not on their routes are left out: an arriving one holds nothing, a
-            // leaving one only its own space, which no other route claims; both plan
-            // again before they ask, in the lot as it then stands.
-            if j != i && o.phase != Phase::Moving {
-                continue;
-            }
-            let sets = a.net.held_after.get(next..).unwrap_or_default();
-            claims.push(Claim {
-                claims: sets.iter().flatten().copied().collect(),
-                keeps: a
-                    .net
-                    .held_after
-                    .last()
-                    .map(|k| k.iter().copied().collect())
-                    .unwrap_or_default(),
-                held,
-            });
-        }
-        safe_order(&claims, &free).is_some()
     }
 
     /// Plans car `i` in the lot as it stands and adds the route to the net; whether
