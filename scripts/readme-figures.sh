@@ -103,6 +103,27 @@ for c in 1 2 3; do
   show "TPCAP case $c" "$sc; $(echo "$o" | grep '^plan' | sed 's/  */ /g; s/, [0-9.]* ms//')" "autopark tpcap Case$c.csv --plant ideal"
 done
 
+fleet() { # fleet run.json -> one line
+  python3 - "$1" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+done = sum(c["outcome"] in ("parked", "left") for c in r["cars"])
+print(f'{done} of {len(r["cars"])} done, {r["collisions"]} contact steps, {r["deadlocks"]} deadlocks, '
+      f'ends {r["end_s"]:.2f} s, {r["throughput_per_h"]:.1f} cars/h, '
+      f'waiting p50 {r["waited_p50_s"]:.2f} s / p95 {r["waited_p95_s"]:.2f} s')
+PY
+}
+for sc in garage-swap garage-rush-hour; do
+  for flag in "" --banker --no-reservation; do
+    [ "$sc" = garage-rush-hour ] && [ "$flag" = --no-reservation ] && continue
+    "$bin" run "$here/scenarios/$sc.toml" $flag --out "$out/$sc$flag" > /dev/null 2>&1 || true
+    show "Many cars: $sc ${flag:-(reservation)}" "$(fleet "$out/$sc$flag/run.json")" \
+      "autopark run scenarios/$sc.toml $flag"
+  done
+done
+echo "  (the 1000-run fleet batches: autopark fleet-batch --runs 1000 --seed 1 [--banker];"
+echo "   garage sizes: scripts/garage-scale.sh)"
+
 echo
 echo "The smallest parallel space each family enters:"
 echo "  $ cargo run --release -p autopark --example min_space"

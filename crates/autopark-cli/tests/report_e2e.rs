@@ -37,9 +37,27 @@ fn browser_args(profile: &std::path::Path) -> Vec<String> {
     .collect()
 }
 
+/// The browser, or `None` (the test skips) when there is none; under CI a missing
+/// browser is a failure.
+fn browser_or_skip() -> Option<PathBuf> {
+    let b = chromium();
+    if b.is_none() {
+        assert!(
+            std::env::var("CI").is_err(),
+            "CI must have chromium installed (.ci/run installs it)"
+        );
+        eprintln!("skipped: no chromium on PATH");
+    }
+    b
+}
+
 /// The page's DOM after its script ran, and its `#status` line, which must report no
-/// error and a drawn car.
-fn rendered(browser: &std::path::Path, profile: &std::path::Path, url: &str) -> (String, String) {
+/// error.
+fn dom_and_status(
+    browser: &std::path::Path,
+    profile: &std::path::Path,
+    url: &str,
+) -> (String, String) {
     let dom = Command::new(browser)
         .args(browser_args(profile))
         .arg("--dump-dom")
@@ -56,6 +74,12 @@ fn rendered(browser: &std::path::Path, profile: &std::path::Path, url: &str) -> 
         status_div.contains("data-error=\"\""),
         "page raised an error: {status_div}"
     );
+    (dom, status_div)
+}
+
+/// [`dom_and_status`] of a one-car report, which must also have drawn the car.
+fn rendered(browser: &std::path::Path, profile: &std::path::Path, url: &str) -> (String, String) {
+    let (dom, status_div) = dom_and_status(browser, profile, url);
     assert!(
         status_div.contains("data-car-drawn=\"yes\""),
         "car not drawn: {status_div}"
@@ -81,12 +105,7 @@ fn demo_report_opens_in_headless_chromium_and_draws_the_car() {
     );
     assert!(!html.contains("<script src"), "no external scripts");
 
-    let Some(browser) = chromium() else {
-        assert!(
-            std::env::var("CI").is_err(),
-            "CI must have chromium installed (.ci/run installs it)"
-        );
-        eprintln!("skipped: no chromium on PATH");
+    let Some(browser) = browser_or_skip() else {
         return;
     };
     let url = format!("file://{}", report.display());
@@ -137,12 +156,7 @@ fn tpcap_report_draws_the_trajectory_its_speed_and_steering_and_the_score() {
     let report = out.join("report.html");
     let html = std::fs::read_to_string(&report).expect("report written");
     assert!(!html.contains("/*RUN_DATA*/"), "data inlined");
-    let Some(browser) = chromium() else {
-        assert!(
-            std::env::var("CI").is_err(),
-            "CI must have chromium installed"
-        );
-        eprintln!("skipped: no chromium on PATH");
+    let Some(browser) = browser_or_skip() else {
         return;
     };
     let profile = out.join("profile");
@@ -180,27 +194,12 @@ fn fleet_report_draws_every_car_its_reservation_and_the_table() {
     let report = out.join("report.html");
     let html = std::fs::read_to_string(&report).expect("report written");
     assert!(!html.contains("/*FLEET_DATA*/null"), "data inlined");
-    let Some(browser) = chromium() else {
-        assert!(
-            std::env::var("CI").is_err(),
-            "CI must have chromium installed"
-        );
-        eprintln!("skipped: no chromium on PATH");
+    let Some(browser) = browser_or_skip() else {
         return;
     };
     let profile = out.join("profile");
-    let dom = Command::new(&browser)
-        .args(browser_args(&profile))
-        .arg("--dump-dom")
-        .arg(format!("file://{}", report.display()))
-        .output()
-        .expect("chromium runs");
-    let dom = String::from_utf8_lossy(&dom.stdout).to_string();
-    let status_div = dom
-        .lines()
-        .find(|l| l.contains("id=\"status\""))
-        .unwrap_or_else(|| panic!("status element: {}", &dom[..dom.len().min(2000)]));
-    assert!(status_div.contains("data-error=\"\""), "{status_div}");
+    let (dom, status_div) =
+        dom_and_status(&browser, &profile, &format!("file://{}", report.display()));
     // The page opens at the busiest moment: the first car's whole route reserved.
     let held: usize = status_div
         .split("data-held-drawn=\"")

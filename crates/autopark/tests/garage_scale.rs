@@ -1,6 +1,6 @@
 //! Garages (issue #15, scale): the manoeuvre caches are built only for the kernel's
 //! candidate spaces, a cache moved from a congruent space is the space's own, and the
-//! lot net grows linearly with the spaces.
+//! lot net's size per space does not grow with the lot.
 
 use autopark::control::TwoStageController;
 use autopark::io::run_record::Outcome;
@@ -120,8 +120,9 @@ fn the_kernel_enumerates_the_nearest_spaces_only() {
 }
 
 #[test]
-fn the_lot_net_grows_linearly() {
-    // All spaces free, so the two lots differ in length only.
+fn the_lot_nets_size_per_space_does_not_grow() {
+    // The net's structure, not its build time (which `benches/garage.rs` measures): all
+    // spaces free, so the two lots differ in length only.
     let size = |per_row| {
         let sc = generated(&GarageSpec {
             spaces_per_row: per_row,

@@ -4,24 +4,12 @@
 //! naming the file, the field (`cars[2].arrive_s`), the value and the rule.
 
 use crate::collision::Margins;
+pub use crate::io::pose_file::PoseFile;
 use crate::model::fleet::{CarKind, CarTask, MAX_CARS};
 use crate::model::scenario::{Scenario, ScenarioError};
 use crate::model::vehicle::Pose;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
-
-/// A pose as written in a `[[cars]]` table (the scenario's `start` has the same form;
-/// kept apart so that the two readers do not depend on each other both ways).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PoseFile {
-    /// x, m.
-    pub x: f64,
-    /// y, m.
-    pub y: f64,
-    /// Heading, degrees.
-    pub theta_deg: f64,
-}
 
 /// One `[[cars]]` table as written.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

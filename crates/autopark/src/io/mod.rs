@@ -4,6 +4,7 @@ pub mod batch_row;
 pub mod fleet_record;
 pub mod fleet_toml;
 pub mod plant_table;
+pub mod pose_file;
 pub mod run_record;
 pub mod scenario_toml;
 pub mod tpcap_csv;

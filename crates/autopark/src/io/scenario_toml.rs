@@ -5,6 +5,7 @@
 
 use crate::collision::{Margins, Obstacle, ObstacleId, ObstacleKind};
 use crate::geometry::{OrientedRect, Polygon};
+pub use crate::io::pose_file::PoseFile;
 use crate::model::scenario::{Event, EventKind, Scenario, ScenarioError, KERB_ROOM_M};
 use crate::model::settings::{ControllerSettings, PlannerSettings};
 use crate::model::space::{Entry, Side, Space, SpaceKind};
@@ -47,18 +48,6 @@ impl Default for VehicleFile {
             speed_kmh: c.speed_mps * 3.6,
         }
     }
-}
-
-/// A pose as written in a file.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PoseFile {
-    /// x, m.
-    pub x: f64,
-    /// y, m.
-    pub y: f64,
-    /// Heading, degrees.
-    pub theta_deg: f64,
 }
 
 /// An obstacle as written in a file.

@@ -106,6 +106,15 @@ impl KernelRoutes {
         }
     }
 
+    /// The car's place as the record shows it: `Off` when the kernel holds it there, else
+    /// the cell the car stands in now (between re-plans the token follows the car).
+    fn recorded_place(&self, pose: Pose) -> Option<petri::PlaceId> {
+        let lot = self.kernel.lot();
+        let m = self.kernel.marking();
+        let off = lot.off_place().filter(|&p| m.tokens(p) > 0);
+        off.or_else(|| self.kernel.locate(pose).and_then(|c| lot.cell_place(c)))
+    }
+
     /// Whether no paper move can start at `pose`: the footprint centre outside the
     /// aisle band, or the heading further from the aisle's than a first leg bends
     /// ([`MAX_START_HEADING_RAD`]).
@@ -315,23 +324,13 @@ impl RouteSource for KernelRoutes {
     }
 
     /// The car's place for the record and the kernel's marking, hashed: the marking
-    /// below is a function of both (and of `occupied` only through the kernel's
-    /// marking, which [`apply`](Self::apply) keeps in step).
-    fn marking_fingerprint(&self, pose: Pose, occupied: &BTreeMap<String, bool>) -> Option<u64> {
+    /// below is a function of these two alone (it does not read `occupied`).
+    fn marking_fingerprint(&self, pose: Pose, _occupied: &BTreeMap<String, bool>) -> Option<u64> {
         use std::hash::{Hash, Hasher};
-        let lot = self.kernel.lot();
-        let m = self.kernel.marking();
-        let off = lot.off_place().filter(|&p| m.tokens(p) > 0);
-        let here = off.or_else(|| self.kernel.locate(pose).and_then(|c| lot.cell_place(c)));
+        let here = self.recorded_place(pose);
         let mut h = std::collections::hash_map::DefaultHasher::new();
         here.map(|p| p.index()).hash(&mut h);
-        m.as_slice().hash(&mut h);
-        // Occupancy not yet applied to the kernel shows in the record through the
-        // kernel only after `apply`; hash it too so a change is never missed.
-        for (id, taken) in occupied {
-            id.hash(&mut h);
-            taken.hash(&mut h);
-        }
+        self.kernel.marking().as_slice().hash(&mut h);
         Some(h.finish())
     }
 
@@ -347,8 +346,7 @@ impl RouteSource for KernelRoutes {
         let lot = self.kernel.lot();
         let net = lot.net();
         let m = self.kernel.marking();
-        let off = lot.off_place().filter(|&p| m.tokens(p) > 0);
-        let here = off.or_else(|| self.kernel.locate(pose).and_then(|c| lot.cell_place(c)));
+        let here = self.recorded_place(pose);
         net.places()
             .filter_map(|(id, p)| {
                 let name = p.id();

@@ -193,12 +193,6 @@ impl CacheSource for [SpaceCache] {
     }
 }
 
-impl CacheSource for &[SpaceCache] {
-    fn caches(&self, scenario: &Scenario, ids: &[String]) -> Vec<SpaceCache> {
-        (**self).caches(scenario, ids)
-    }
-}
-
 impl CacheSource for Vec<SpaceCache> {
     fn caches(&self, scenario: &Scenario, ids: &[String]) -> Vec<SpaceCache> {
         self.as_slice().caches(scenario, ids)

@@ -55,15 +55,6 @@ impl CacheStore {
             .unwrap_or(0)
     }
 
-    /// The caches for a run of `sc` (a variation of the store's lot): each space's cache
-    /// built with its neighbours as `sc` has them at the start and every other space free.
-    pub fn caches_for(&self, sc: &Scenario) -> Vec<SpaceCache> {
-        (0..sc.spaces.len())
-            .filter_map(|i| self.cache(sc, i))
-            .map(|c| (*c).clone())
-            .collect()
-    }
-
     fn cache(&self, sc: &Scenario, i: usize) -> Option<Arc<SpaceCache>> {
         let space = sc.spaces.get(i)?;
         let near = self.neighbours.get(i)?;
@@ -90,8 +81,9 @@ impl CacheStore {
     }
 }
 
-/// Built on first use, for the spaces a plan considers, as the variation `scenario`
-/// has its neighbours.
+/// Built on first use, for the spaces a plan considers: each space's cache built with its
+/// neighbours as the variation `scenario` has them at the start and every other space
+/// free.
 impl CacheSource for CacheStore {
     fn caches(&self, scenario: &Scenario, ids: &[String]) -> Vec<SpaceCache> {
         ids.iter()
