@@ -5,6 +5,9 @@
 #
 #   scripts/garage-scale.sh [BIN]      # BIN: an autopark binary (default: release build)
 #   SIZES="10 100 1000" scripts/garage-scale.sh
+#   LAYOUT=ring scripts/garage-scale.sh   # ring garages of several one-way aisles:
+#     perpendicular bays, 10 = 5 rows x 2, 100 = 4 x 25, 1,000 = 10 x 100 (5 parking
+#     aisles), 10,000 = 20 x 500 (10 parking aisles)
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 bin="${1:-$here/target/release/autopark}"
@@ -14,7 +17,13 @@ trap 'rm -rf "$out"' EXIT
 echo "| spaces | free | car | outcome | re-plans | wall s | user s | peak MB | run.json MB |"
 echo "|---|---|---|---|---|---|---|---|---|"
 for n in ${SIZES:-10 100 1000 10000}; do
-  "$bin" lot-gen --spaces-per-row $((n / 2)) --out "$out/g$n.toml" > "$out/gen.txt"
+  if [ "${LAYOUT:-one-aisle}" = ring ]; then
+    case "$n" in 10) rows=5 ;; 100) rows=4 ;; 1000) rows=10 ;; 10000) rows=20 ;; *) rows=10 ;; esac
+    "$bin" lot-gen --rows "$rows" --spaces-per-row $((n / rows)) --kind perpendicular \
+      --out "$out/g$n.toml" > "$out/gen.txt"
+  else
+    "$bin" lot-gen --spaces-per-row $((n / 2)) --out "$out/g$n.toml" > "$out/gen.txt"
+  fi
   free="$(sed -E 's/.*, ([0-9]+) free.*/\1/' "$out/gen.txt")"
   for plant in ideal realistic; do
     /usr/bin/time -f "%e %U %M" -o "$out/time.txt" "$bin" run "$out/g$n.toml" \

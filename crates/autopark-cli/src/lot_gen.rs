@@ -12,7 +12,7 @@ pub struct Args {
     /// The scenario file to write.
     #[arg(long, default_value = "out/garage.toml")]
     out: PathBuf,
-    /// Rows of spaces: 1 (south of the aisle) or 2 (both sides).
+    /// Rows of spaces: 1 (south of the aisle) or 2 (both sides) along one aisle; 3 to 200 in a ring of one-way aisles, two rows per aisle.
     #[arg(long, default_value_t = 2)]
     rows: usize,
     /// Spaces per row (rows x spaces at most 100000).

@@ -104,18 +104,27 @@ fn lot(path: &Path) -> Result<(Net, Marking, Vec<LotRoute>)> {
     let lot = kernel.lot();
     let net = lot.net();
     let grid = lot.grid();
-    println!(
-        "{}: aisle {:.2} m x {:.2} m, {} rows x {} columns of {:.2} m x {:.2} m; {} free cells, {} blocked",
-        path.display(),
-        grid.length_m,
-        grid.width_m,
-        autopark::kernel::aisle::ROWS,
-        grid.cols,
-        grid.col_length_m,
-        grid.row_width_m,
-        grid.cells.len(),
-        grid.blocked.len()
-    );
+    for g in &grid.aisles {
+        let name = match g.aisle {
+            0 => "aisle".to_string(),
+            k => format!(
+                "aisle {}",
+                sc.aisles.get(k - 1).map_or("?", |a| a.id.as_str())
+            ),
+        };
+        println!(
+            "{}: {name} {:.2} m x {:.2} m, {} rows x {} columns of {:.2} m x {:.2} m; {} free cells, {} blocked",
+            path.display(),
+            g.length_m,
+            g.width_m,
+            autopark::kernel::aisle::ROWS,
+            g.cols,
+            g.col_length_m,
+            g.row_width_m,
+            g.cells.len(),
+            g.blocked.len()
+        );
+    }
     println!(
         "places ({}): {}",
         net.place_count(),
@@ -134,6 +143,7 @@ fn lot(path: &Path) -> Result<(Net, Marking, Vec<LotRoute>)> {
             MoveKind::Move(k) => k.description(),
             MoveKind::Approach(k) => k.description(),
             MoveKind::Park => "park",
+            MoveKind::Turn => "turn at a junction (line, arc, line)",
             MoveKind::Connect => "free-space connection (hybrid A*)",
         };
         println!(

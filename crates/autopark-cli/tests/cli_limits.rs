@@ -245,7 +245,7 @@ fn lot_gen_writes_a_garage_run_can_park_in_and_refuses_bad_sizes() {
     assert_eq!(text.matches("[[spaces]]").count(), 60);
     let o = autopark(&["check", file.to_str().unwrap()]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stdout));
-    // Past the bound, and three rows (one aisle only): refused, nothing written.
+    // Past the bound, and more rows than a garage may have: refused, nothing written.
     let big = dir.join("big.toml");
     refused(
         &[
@@ -259,8 +259,8 @@ fn lot_gen_writes_a_garage_run_can_park_in_and_refuses_bad_sizes() {
         &["spaces_per_row", "60000", "at most 100000"],
     );
     refused(
-        &["lot-gen", "--rows", "3", "--out", big.to_str().unwrap()],
+        &["lot-gen", "--rows", "201", "--out", big.to_str().unwrap()],
         &big,
-        &["`rows` = 3", "must be 1 or 2"],
+        &["`rows` = 201", "must lie in 1..=200"],
     );
 }

@@ -58,7 +58,7 @@ fn bench(c: &mut Criterion) {
     eprintln!(
         "generated lot: {} cells ({} blocked), {} places, {} transitions ({moves} moves, {approaches} approaches, {parks} park), {} reachable markings, {} firings",
         lot.grid().cells.len(),
-        lot.grid().blocked.len(),
+        lot.grid().blocked_count(),
         lot.net().place_count(),
         lot.net().transition_count(),
         g.len(),

@@ -139,7 +139,7 @@ fn footprints_in_held_resources(policy: Policy) {
     free.spaces.iter_mut().for_each(|s| s.occupied = false);
     free.cars.clear();
     let kernel = KernelRoutes::new(&free).expect("kernel");
-    let map = ResourceMap::new(&sc, kernel.kernel().lot().grid());
+    let map = ResourceMap::new(&sc, kernel.kernel().lot().grid().single().unwrap());
     let names: Vec<&str> = map.resources().iter().map(|r| r.name.as_str()).collect();
     assert_eq!(r.resources, names);
     let mut checked = 0;

@@ -34,7 +34,7 @@ fn kernel() -> Kernel {
 #[test]
 fn paper_lot_grid_matches_a_hand_layout() {
     let k = kernel();
-    let g = k.lot().grid();
+    let g = k.lot().grid().single().unwrap();
     // Aisle between the rows of spaces: y in [2.5, 8.5], x in [-8, 34] (the drivable area).
     assert!((g.width_m - 6.0).abs() < 1e-9 && (g.length_m - 42.0).abs() < 1e-9);
     // Rows a third of the aisle: 2 m. A 2 m shift within kappa_max = tan 45 deg / 2.755
@@ -74,7 +74,7 @@ fn paper_lot_grid_matches_a_hand_layout() {
 #[test]
 fn locate_finds_the_cars_region() {
     let k = kernel();
-    let g = k.lot().grid();
+    let g = k.lot().grid().single().unwrap();
     // The scenario's start (-4, 4): footprint centre (-2.69, 4), in row 3 (y 2.5..4.5),
     // column 1 (x -8..-2).
     let start = k.locate(scenario().start).unwrap();
@@ -188,7 +188,12 @@ fn every_space_taken_gives_no_free_space_reachable() {
 #[test]
 fn routes_from_another_pose_start_there() {
     let mut k = kernel();
-    let pose = k.lot().grid().pose_at_centre(DVec2::new(31.0, 5.5));
+    let pose = k
+        .lot()
+        .grid()
+        .single()
+        .unwrap()
+        .pose_at_centre(DVec2::new(31.0, 5.5));
     let set = k.routes_from(pose).unwrap();
     assert_eq!(set.from, "C2_7");
     assert!(set.spaces.iter().all(|s| s.routes[0].places[0] == "C2_7"));
@@ -236,7 +241,7 @@ fn every_move_and_approach_rechecks_collision_free() {
     let lot = k.lot();
     let world = sc.world();
     let kappa_max = sc.vehicle.kappa_max();
-    let cells = &lot.grid().cells;
+    let cells = &lot.grid().single().unwrap().cells;
     let (moves, approaches, parks) = lot.transition_counts();
     assert!(moves > 0 && approaches > 0);
     assert_eq!(parks, 8);
@@ -299,7 +304,7 @@ fn every_move_and_approach_rechecks_collision_free() {
                     "{}",
                     t.id
                 );
-                assert!(lot.grid().holds(step.end));
+                assert!(lot.grid().single().unwrap().holds(step.end));
             }
             Node::Parked(_) => panic!("{} parks without park", t.id),
             Node::Off => panic!("{}: the built net has no Off place", t.id),
@@ -370,8 +375,14 @@ fn a_turned_lot_gives_the_same_net() {
     for deg in [90.0, 37.0] {
         let turned = Kernel::new(&rotated_paper_lot(deg)).unwrap();
         let (a, b) = (base.lot(), turned.lot());
-        assert_eq!(a.grid().cols, b.grid().cols);
-        assert_eq!(a.grid().blocked, b.grid().blocked);
+        assert_eq!(
+            a.grid().single().unwrap().cols,
+            b.grid().single().unwrap().cols
+        );
+        assert_eq!(
+            a.grid().single().unwrap().blocked,
+            b.grid().single().unwrap().blocked
+        );
         let ids = |k: &Kernel| -> Vec<String> {
             k.lot().transitions().iter().map(|t| t.id.clone()).collect()
         };

@@ -54,6 +54,23 @@ use crate::model::path::{Gear, Path, Segment};
 use crate::model::vehicle::{Pose, Vehicle};
 use serde::{Deserialize, Serialize};
 
+/// Arc length left (metres) above which a car past a segment's end line is taken to be
+/// on a path that loops back to its end, not at the end: more than a car's stopping
+/// distance from the end at cruise.
+const LOOP_LEFT_M: f64 = 2.0;
+
+/// What remains to a segment's end for the speed law: the distance to the end line
+/// (`along`, negative before it), unless the car is beyond the line but `left_m` of arc
+/// length from the end, on a path that loops back to its end (a garage's run round a
+/// ring of aisles).
+fn to_end(along: f64, left_m: f64) -> f64 {
+    if along >= 0.0 && left_m > LOOP_LEFT_M {
+        left_m
+    } else {
+        (-along).max(0.0)
+    }
+}
+
 /// How a path is tracked.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct TrackOptions {
@@ -538,7 +555,7 @@ fn follow_segment(
             }
         }
         let to_stop = stop.map_or(f64::INFINITY, |st| st.s - s_car);
-        let remaining = (-along).max(0.0).min(to_stop);
+        let remaining = to_end(along, len - s_car).min(to_stop);
         let v_mag = opts
             .drive
             .speed_at(cruise, remaining)

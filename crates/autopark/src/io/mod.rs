@@ -1,5 +1,6 @@
 //! File formats as text: the domain parses strings and readers and never opens a file.
 
+pub mod aisle_table;
 pub mod batch_row;
 pub mod fleet_record;
 pub mod fleet_toml;

@@ -171,6 +171,10 @@ pub struct ScenarioFile {
     /// Many cars ([`crate::io::fleet_toml`]); none for a single-car scenario.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub cars: Vec<crate::io::fleet_toml::CarFile>,
+    /// The aisles of a garage ([`crate::io::aisle_table`]); none for a lot whose one
+    /// aisle lies between its rows of spaces.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub aisles: Vec<crate::io::aisle_table::AisleFile>,
 }
 
 /// Parses and checks scenario text; `file` names it in errors.
@@ -210,6 +214,7 @@ pub fn check(raw: ScenarioFile, file: &str) -> Result<Scenario, ScenarioError> {
         return Err(c.bad("start".into(), format!("{:?}", raw.start), "must be finite"));
     }
     let ids: BTreeSet<String> = spaces.iter().map(|s| s.id.clone()).collect();
+    let aisles = crate::io::aisle_table::check_aisles(&raw.aisles, &vehicle, file)?;
     let events = c.events(&raw.events, &ids)?;
     let plant = raw
         .plant
@@ -230,6 +235,7 @@ pub fn check(raw: ScenarioFile, file: &str) -> Result<Scenario, ScenarioError> {
         plant,
         events,
         cars: Vec::new(),
+        aisles,
     };
     let slack = scenario
         .checker(&scenario.world())

@@ -23,6 +23,10 @@ use thiserror::Error;
 /// Rows across the aisle: the paper's grid is three regions wide.
 pub const ROWS: u8 = 3;
 
+/// Fraction of a cell's half size the optimiser may move a route's waypoint from the
+/// cell's centre (along and across the aisle).
+pub const WAYPOINT_SPREAD: f64 = 0.6;
+
 /// Why a lot cannot be cut into cells.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum AisleError {
@@ -44,6 +48,14 @@ pub enum AisleError {
         length_m: f64,
         /// Length of one column.
         needed_m: f64,
+    },
+    /// A declared aisle (`[[aisles]]`) that cannot be cut into cells.
+    #[error("aisle {id:?}: {reason}")]
+    Declared {
+        /// The aisle's id.
+        id: String,
+        /// Why.
+        reason: Box<AisleError>,
     },
     /// Every cell centre puts the car within a margin of something.
     #[error("no cell of the {rows} x {cols} aisle grid keeps the margins")]
@@ -67,12 +79,24 @@ pub struct Cell {
     pub centre: DVec2,
     /// The rear-axle pose of the car centred in the cell, heading along the aisle.
     pub pose: Pose,
+    /// The aisle: 0 for a lot's one aisle between its rows of spaces, k >= 1 for the
+    /// k-th declared aisle of a garage (`scenario.aisles[k - 1]`).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub aisle: usize,
+}
+
+fn is_zero(k: &usize) -> bool {
+    *k == 0
 }
 
 impl Cell {
-    /// The place id, `C<row>_<col>`.
+    /// The place id, `C<row>_<col>`, or `A<k>_C<row>_<col>` in the k-th declared aisle.
     pub fn label(&self) -> String {
-        format!("C{}_{}", self.row, self.col)
+        if self.aisle == 0 {
+            format!("C{}_{}", self.row, self.col)
+        } else {
+            format!("A{}_C{}_{}", self.aisle, self.row, self.col)
+        }
     }
 }
 
@@ -96,8 +120,24 @@ pub struct AisleGrid {
     pub cells: Vec<Cell>,
     /// (row, col) of the cells whose centre pose breaks a margin.
     pub blocked: Vec<(u8, usize)>,
+    /// The aisle, as [`Cell::aisle`] numbers it.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub aisle: usize,
+    /// No cell-to-cell move is driven in reverse (a declared one-way aisle).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub one_way: bool,
     /// Distance from the rear axle to the footprint's centre, metres.
     centre_offset_m: f64,
+}
+
+/// A band to cut into cells: its frame (origin at the start on the right edge), size,
+/// and what [`AisleGrid::aisle`] and [`AisleGrid::one_way`] record.
+struct Band {
+    frame: Pose,
+    length_m: f64,
+    width_m: f64,
+    aisle: usize,
+    one_way: bool,
 }
 
 /// The rear-axle offset behind the footprint centre.
@@ -145,14 +185,51 @@ impl AisleGrid {
                 v_hi = v_hi.min(lo);
             }
         }
-        let width_m = v_hi - v_lo;
+        let origin = Pose::new(u_min, v_lo, 0.0).to_world(&axis);
+        let frame = Pose::new(origin.x, origin.y, axis.theta);
+        let band = Band {
+            frame,
+            length_m: u_max - u_min,
+            width_m: v_hi - v_lo,
+            aisle: 0,
+            one_way: false,
+        };
+        AisleGrid::from_band(scenario, world, band)
+    }
+
+    /// The cells of a declared aisle (`scenario.aisles[k - 1]` for `k >= 1`).
+    pub fn declared(
+        scenario: &Scenario,
+        world: &World,
+        k: usize,
+        aisle: &crate::model::aisle::Aisle,
+    ) -> Result<AisleGrid, AisleError> {
+        let band = Band {
+            frame: aisle.frame(),
+            length_m: aisle.length_m(),
+            width_m: aisle.width_m,
+            aisle: k,
+            one_way: aisle.one_way,
+        };
+        AisleGrid::from_band(scenario, world, band)
+    }
+
+    /// Cuts a band into cells and keeps those whose centre pose keeps every margin.
+    fn from_band(scenario: &Scenario, world: &World, band: Band) -> Result<AisleGrid, AisleError> {
+        let vehicle = &scenario.vehicle;
+        let Band {
+            frame,
+            length_m,
+            width_m,
+            aisle,
+            one_way,
+        } = band;
         if width_m.is_nan() || width_m < vehicle.width {
             return Err(AisleError::TooNarrow {
                 width_m,
                 needed_m: vehicle.width,
             });
         }
-        let length_m = u_max - u_min;
         let row_width_m = width_m / f64::from(ROWS);
         let min_col = Quintic::min_length_for_offset(row_width_m, vehicle.kappa_max());
         if length_m.is_nan() || length_m < min_col {
@@ -163,8 +240,6 @@ impl AisleGrid {
         }
         let cols = ((length_m / min_col).floor() as usize).max(1);
         let col_length_m = length_m / cols as f64;
-        let origin = Pose::new(u_min, v_lo, 0.0).to_world(&axis);
-        let frame = Pose::new(origin.x, origin.y, axis.theta);
         let mut grid = AisleGrid {
             frame,
             length_m,
@@ -174,6 +249,8 @@ impl AisleGrid {
             col_length_m,
             cells: Vec::new(),
             blocked: Vec::new(),
+            aisle,
+            one_way,
             centre_offset_m: centre_offset(vehicle),
         };
         for row in 1..=ROWS {
@@ -187,6 +264,7 @@ impl AisleGrid {
                         col,
                         centre,
                         pose,
+                        aisle,
                     });
                 } else {
                     grid.blocked.push((row, col));

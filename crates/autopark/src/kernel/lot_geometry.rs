@@ -7,12 +7,13 @@
 //! [`LotNet`](super::LotNet), so the two costs can be measured apart.
 
 use super::aisle::{AisleError, AisleGrid, ROWS};
+use super::aisle_network::AisleNetwork;
 use super::local_net::ManoeuvreKind;
+pub use super::lot_move::{LotMove, MoveKind, Node, Shape, SPACING_M};
 use crate::collision::World;
 use crate::manoeuvre::quintic::Quintic;
 use crate::manoeuvre::regions::{Grid, Manoeuvre, StartRegion};
-use crate::model::angle::wrap_pi;
-use crate::model::path::{Gear, Segment};
+use crate::model::path::Gear;
 use crate::model::scenario::Scenario;
 use crate::model::settings::Family;
 use crate::model::space::Space;
@@ -22,9 +23,6 @@ use glam::DVec2;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
-
-/// Sample spacing of the pieces of path that are checked, metres.
-pub const SPACING_M: f64 = 0.05;
 
 /// Fractions of a column length tried, in this order, for a straight approach: the
 /// first whose end lies in region 1 (and whose sweep is clear) is kept, so the
@@ -45,98 +43,6 @@ fn fractions_of(kind: ManoeuvreKind) -> Vec<f64> {
     }
 }
 
-/// A place of the lot net, by what it stands for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-pub enum Node {
-    /// The car in a cell of the aisle (index into [`AisleGrid::cells`]).
-    Cell(usize),
-    /// The car in space k's ready-for-parking region (index into the scenario's spaces).
-    Ready(usize),
-    /// The car parked in space k.
-    Parked(usize),
-    /// The car off the aisle's cells, or in one but heading across the aisle: where
-    /// the paper's moves cannot start and only a `connect_k` transition leads on.
-    Off,
-}
-
-/// What a transition of the lot net does.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-pub enum MoveKind {
-    /// One of the paper's six manoeuvres between two cells.
-    Move(ManoeuvreKind),
-    /// A manoeuvre of that shape from a cell into a ready-for-parking region.
-    Approach(ManoeuvreKind),
-    /// The space's parking manoeuvre, from its ready-for-parking region.
-    Park,
-    /// A free-space path (hybrid A*) from where the car is to RFP_k, or straight to
-    /// PG_k: added by [`Kernel::connect`](super::Kernel::connect) only when the search
-    /// found one.
-    Connect,
-}
-
-impl MoveKind {
-    /// `T1`..`T6` for moves and approaches, `park` for parking, `connect` for
-    /// free-space connections.
-    pub fn label(self) -> &'static str {
-        match self {
-            MoveKind::Move(k) | MoveKind::Approach(k) => k.label(),
-            MoveKind::Park => "park",
-            MoveKind::Connect => "connect",
-        }
-    }
-}
-
-/// The shape of a piece of path, enough to rebuild it.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub enum Shape {
-    /// A straight line of this length from the start pose, in the move's gear.
-    Line {
-        /// Length, metres.
-        length_m: f64,
-    },
-    /// The Eq. 6 quintic from the start pose to the end pose, in the end pose's frame.
-    Quintic(Quintic),
-    /// The space's own parking manoeuvre (rebuilt by `regions::Manoeuvre`).
-    Park,
-    /// A planned free-space path, kept with the connection that added the transition
-    /// (see [`Connection`](super::Connection)).
-    Planned,
-}
-
-/// One feasible manoeuvre between two places.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct LotMove {
-    /// What it is.
-    pub kind: MoveKind,
-    /// Gear it is driven in (reverse for parking: the space's manoeuvre starts backing).
-    pub gear: Gear,
-    /// Place left.
-    pub from: Node,
-    /// Place reached.
-    pub to: Node,
-    /// Rear-axle pose it starts from (the cell's centre pose; for parking, the end of
-    /// the approach is not known here, so this is the space's goal pose too).
-    pub start: Pose,
-    /// Rear-axle pose it ends at: the waypoint an optimiser rebuilds the path through.
-    pub end: Pose,
-    /// How to rebuild the piece of path.
-    pub shape: Shape,
-}
-
-impl LotMove {
-    /// The piece of path, sampled `spacing_m` apart; `None` for parking, whose path
-    /// depends on where the approach ended (use `regions::Manoeuvre`).
-    pub fn segment(&self, spacing_m: f64) -> Option<Segment> {
-        match self.shape {
-            Shape::Line { length_m } => {
-                Some(Segment::line(self.start, length_m, self.gear, spacing_m))
-            }
-            Shape::Quintic(q) => Some(q.segment(&self.end, spacing_m)),
-            Shape::Park | Shape::Planned => None,
-        }
-    }
-}
-
 /// A space's part of the lot geometry.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SpaceGeometry {
@@ -153,11 +59,12 @@ pub struct SpaceGeometry {
 /// The cells and every feasible manoeuvre of a lot.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LotGeometry {
-    /// The aisle's cells.
-    pub grid: AisleGrid,
+    /// The aisles and their cells.
+    pub grid: AisleNetwork,
     /// Spaces in scenario order.
     pub spaces: Vec<SpaceGeometry>,
-    /// Cell-to-cell moves, by leaving cell then kind T1..T6.
+    /// Cell-to-cell moves, by leaving cell then kind T1..T6, then the junctions'
+    /// turns by leaving cell.
     pub moves: Vec<LotMove>,
     /// Approaches, by space, then leaving cell, then kind.
     pub approaches: Vec<LotMove>,
@@ -252,7 +159,7 @@ impl LotGeometry {
     /// The lot's geometry, approaches ending in region 1 of `family`.
     pub fn compute_with(scenario: &Scenario, family: Family) -> Result<LotGeometry, AisleError> {
         let world = scenario.world();
-        let grid = AisleGrid::new(scenario, &world)?;
+        let grid = AisleNetwork::new(scenario, &world)?;
         let pad = crate::manoeuvre::cache::crop_pad(scenario);
         let ctx = Context {
             scenario,
@@ -260,7 +167,8 @@ impl LotGeometry {
             grid: &grid,
             pad,
         };
-        let moves = ctx.cell_moves();
+        let mut moves = ctx.cell_moves();
+        moves.extend(super::junction::turns(scenario, &world, &grid, pad));
         let candidates = ctx.approach_candidates();
         let per_space: Vec<(SpaceGeometry, Vec<LotMove>, LotMove)> = scenario
             .spaces
@@ -292,7 +200,7 @@ impl LotGeometry {
 struct Context<'a> {
     scenario: &'a Scenario,
     world: &'a World,
-    grid: &'a AisleGrid,
+    grid: &'a AisleNetwork,
     /// How far around a move's rear-axle box obstacles can matter, metres.
     pad: f64,
 }
@@ -310,18 +218,25 @@ impl Context<'_> {
             .par_iter()
             .enumerate()
             .flat_map_iter(|(i, cell)| {
+                let pos = grid.aisle_position(i).unwrap_or(0);
+                let g = grid.aisles.get(pos);
+                let one_way = g.is_some_and(|g| g.one_way);
                 // Every move from this cell stays within a column and a row of it.
-                let reach = DVec2::new(grid.col_length_m, grid.row_width_m);
+                let reach = g.map_or(DVec2::ZERO, |g| DVec2::new(g.col_length_m, g.row_width_m));
                 let (lo, hi) = world_box(&cell.pose, -reach, reach);
                 let local_world = crop(world, lo, hi, pad);
                 ManoeuvreKind::ALL.into_iter().filter_map(move |kind| {
+                    // A one-way aisle is not driven backwards.
+                    if one_way && kind.gear() == Gear::Reverse {
+                        return None;
+                    }
                     let (dr, dc) = kind.delta();
                     let row = u8::try_from(i16::from(cell.row) + i16::from(dr)).ok()?;
                     let col = usize::try_from(cell.col as i64 + i64::from(dc)).ok()?;
                     if row == 0 || row > ROWS {
                         return None;
                     }
-                    let j = grid.index_of(row, col)?;
+                    let j = grid.index_of(pos, row, col)?;
                     let to = grid.cells.get(j)?;
                     let shape = shape_between(kind, cell.pose, to.pose, kappa_max)?;
                     let mv = LotMove {
@@ -346,7 +261,11 @@ impl Context<'_> {
         let kappa_max = scenario.vehicle.kappa_max();
         grid.cells
             .par_iter()
-            .map(|cell| {
+            .enumerate()
+            .map(|(i, cell)| {
+                let Some(grid) = grid.grid_of(i) else {
+                    return Vec::new();
+                };
                 let reach = DVec2::new(
                     STRAIGHT_FRACTIONS.iter().fold(0.0f64, |m, &f| m.max(f)) * grid.col_length_m,
                     grid.row_width_m,
@@ -412,14 +331,23 @@ impl Context<'_> {
             skipped: None,
         };
         let approach = space.approach_heading_world(&scenario.vehicle);
-        if wrap_pi(approach - grid.frame.theta).abs() > 1e-6 {
-            info.skipped = Some(format!(
-            "space's approach heading {:.1} deg is not the aisle's {:.1} deg: the car in the aisle cannot start its manoeuvre",
-            approach.to_degrees(),
-            grid.frame.theta.to_degrees()
-        ));
+        let Some((pos, aisle)) = grid
+            .aisle_for_space(scenario, space)
+            .and_then(|p| Some((p, grid.aisles.get(p)?)))
+        else {
+            info.skipped = Some(match grid.single() {
+                Some(g) => format!(
+                    "space's approach heading {:.1} deg is not the aisle's {:.1} deg: the car in the aisle cannot start its manoeuvre",
+                    approach.to_degrees(),
+                    g.frame.theta.to_degrees()
+                ),
+                None => format!(
+                    "no aisle heading {:.1} deg (the space's approach) has the space's entrance at its edge: the car in an aisle cannot start its manoeuvre",
+                    approach.to_degrees()
+                ),
+            });
             return (info, Vec::new(), park);
-        }
+        };
         if space.occupied {
             // The kernel only ever takes spaces (a Free token never comes
             // back), so RFP_k of a space taken at build time could only be
@@ -435,12 +363,12 @@ impl Context<'_> {
             space,
             &scenario.vehicle,
             DVec2::new(
-                window.x_min - 1.5 * grid.col_length_m - space.length_m,
+                window.x_min - 1.5 * aisle.col_length_m - space.length_m,
                 -space.width_m - 1.0,
             ),
             DVec2::new(
-                window.x_max + 1.5 * grid.col_length_m,
-                window.y_max + grid.row_width_m,
+                window.x_max + 1.5 * aisle.col_length_m,
+                window.y_max + aisle.row_width_m,
             ),
         );
         // The lot's world near the space, without the space's own parked car (as
@@ -451,12 +379,12 @@ impl Context<'_> {
         // Only cells within reach of the window can start an approach ending in it: an
         // approach ends at most 1.5 columns along from its cell.
         let us = [lo, DVec2::new(hi.x, lo.y), hi, DVec2::new(lo.x, hi.y)]
-            .map(|c| Pose::new(c.x, c.y, 0.0).to_local(&grid.frame).position().x);
+            .map(|c| Pose::new(c.x, c.y, 0.0).to_local(&aisle.frame).position().x);
         let u_lo = us.iter().fold(f64::INFINITY, |a, &b| a.min(b));
         let u_hi = us.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b));
-        let first = (grid.column_at(u_lo) - 2).max(1) as usize;
-        let last = (grid.column_at(u_hi) + 2).max(0) as usize;
-        let near_cells = grid.cells_in_columns(first..=last);
+        let first = (aisle.column_at(u_lo) - 2).max(1) as usize;
+        let last = (aisle.column_at(u_hi) + 2).max(0) as usize;
+        let near_cells = grid.cells_in_columns(pos, first..=last);
         let approaches = ready_approaches(
             scenario,
             &space_world,
@@ -476,7 +404,7 @@ impl Context<'_> {
 fn ready_approaches(
     scenario: &Scenario,
     space_world: &World,
-    grid: &AisleGrid,
+    grid: &AisleNetwork,
     candidates: &Candidates,
     near_cells: &[usize],
     family: Family,

@@ -8,7 +8,8 @@
 //! gear, places and geometry) lives in a side table here, indexed like the net's
 //! transitions.
 
-use super::aisle::{AisleError, AisleGrid};
+use super::aisle::AisleError;
+use super::aisle_network::AisleNetwork;
 use super::connection::{sanitise, ConnectEnd, Connection};
 use super::lot_geometry::{LotGeometry, LotMove, MoveKind, Node, Shape};
 use crate::model::scenario::Scenario;
@@ -290,7 +291,7 @@ impl LotNet {
             .locate(pose)
             .ok_or(AisleError::NoFreeCell {
                 rows: super::aisle::ROWS,
-                cols: self.geometry.grid.cols,
+                cols: self.geometry.grid.first().map_or(0, |g| g.cols),
             })?;
         let car_places: Vec<PlaceId> = self
             .cells
@@ -319,12 +320,12 @@ impl LotNet {
         &self.geometry
     }
 
-    /// The aisle's cells.
-    pub fn grid(&self) -> &AisleGrid {
+    /// The aisles and their cells.
+    pub fn grid(&self) -> &AisleNetwork {
         &self.geometry.grid
     }
 
-    /// The place of cell `index` (into [`AisleGrid::cells`]).
+    /// The place of cell `index` (into [`AisleNetwork::cells`]).
     pub fn cell_place(&self, index: usize) -> Option<PlaceId> {
         self.cells.get(index).copied()
     }
@@ -361,13 +362,13 @@ impl LotNet {
             .or_else(|| self.transitions.iter().find(|lt| lt.transition == t))
     }
 
-    /// Number of transitions of each kind: cell moves, approaches, parks (connections
-    /// are not counted).
+    /// Number of transitions of each kind: cell moves (a junction's turns among them),
+    /// approaches, parks (connections are not counted).
     pub fn transition_counts(&self) -> (usize, usize, usize) {
         let mut c = (0, 0, 0);
         for t in &self.transitions {
             match t.step.kind {
-                MoveKind::Move(_) => c.0 += 1,
+                MoveKind::Move(_) | MoveKind::Turn => c.0 += 1,
                 MoveKind::Approach(_) => c.1 += 1,
                 MoveKind::Park => c.2 += 1,
                 MoveKind::Connect => {}

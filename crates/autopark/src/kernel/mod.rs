@@ -11,17 +11,21 @@
 //! routes to the free spaces from the current marking.
 
 pub mod aisle;
+pub mod aisle_network;
 pub mod banker;
 pub mod connection;
 pub mod decision;
+pub mod junction;
 pub mod local_net;
 pub mod lot_geometry;
+pub mod lot_move;
 pub mod lot_net;
 pub mod reservation;
 pub mod resources;
 pub mod routes;
 
 pub use aisle::{AisleError, AisleGrid, Cell};
+pub use aisle_network::AisleNetwork;
 pub use connection::{ConnectEnd, Connection};
 pub use decision::{
     gear_runs, GearRun, Kernel, KernelError, LotRoute, RouteLimits, RouteSet, SpaceRoutes,

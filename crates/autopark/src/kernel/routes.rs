@@ -7,6 +7,7 @@
 //! manoeuvre then takes over.
 
 use crate::collision::{Margins, ValidityChecker, World};
+use crate::kernel::aisle::WAYPOINT_SPREAD;
 use crate::kernel::{ConnectEnd, Connection, Kernel, KernelError, LotRoute};
 use crate::manoeuvre::cache::CacheSource;
 use crate::manoeuvre::join::MAX_START_HEADING_RAD;
@@ -18,8 +19,9 @@ use crate::planning::route::{Lead, RouteSpec, Waypoint};
 use glam::DVec2;
 use std::collections::{BTreeMap, BTreeSet};
 
-/// Fraction of a cell's half size a waypoint may move from the centre.
-const WAYPOINT_SPREAD: f64 = 0.6;
+/// Largest heading difference from the aisle holding the car at which a garage's kernel
+/// still routes from the car's cell (see [`KernelRoutes::is_off_aisle`]).
+pub const MID_TURN_HEADING_RAD: f64 = std::f64::consts::FRAC_PI_2;
 
 /// Free-space connections are searched to at most this many free spaces, nearest
 /// (by Reeds-Shepp length to the goal) first: each search costs milliseconds.
@@ -45,15 +47,21 @@ pub struct KernelRoutes {
     /// Spaces the last [`RouteSource::routes`] offered routes to.
     reached: usize,
     applied: BTreeSet<String>,
-    half: DVec2,
+    /// Per aisle: how far a waypoint may move from its cell's centre, along and across.
+    half: Vec<DVec2>,
 }
 
 impl KernelRoutes {
     /// Builds the lot net of a scenario.
     pub fn new(scenario: &Scenario) -> Result<KernelRoutes, KernelError> {
         let kernel = Kernel::new(scenario)?;
-        let g = kernel.lot().grid();
-        let half = DVec2::new(0.5 * g.col_length_m, 0.5 * g.row_width_m) * WAYPOINT_SPREAD;
+        let half = kernel
+            .lot()
+            .grid()
+            .aisles
+            .iter()
+            .map(|g| DVec2::new(0.5 * g.col_length_m, 0.5 * g.row_width_m) * WAYPOINT_SPREAD)
+            .collect();
         let applied = scenario
             .spaces
             .iter()
@@ -92,7 +100,7 @@ impl KernelRoutes {
                 .iter()
                 .map(|p| Waypoint {
                     center: *p,
-                    half_extent: self.half,
+                    half_extent: self.half_extent(*p),
                 })
                 .collect()
         } else {
@@ -106,6 +114,14 @@ impl KernelRoutes {
         }
     }
 
+    /// How far a waypoint at the cell centre pose `p` may move: by the aisle that holds
+    /// it (the first when none does).
+    fn half_extent(&self, p: Pose) -> DVec2 {
+        let g = self.kernel.lot().grid();
+        let pos = g.holding(p).unwrap_or(0);
+        self.half.get(pos).copied().unwrap_or(DVec2::ZERO)
+    }
+
     /// The car's place as the record shows it: `Off` when the kernel holds it there, else
     /// the cell the car stands in now (between re-plans the token follows the car).
     fn recorded_place(&self, pose: Pose) -> Option<petri::PlaceId> {
@@ -115,13 +131,24 @@ impl KernelRoutes {
         off.or_else(|| self.kernel.locate(pose).and_then(|c| lot.cell_place(c)))
     }
 
-    /// Whether no paper move can start at `pose`: the footprint centre outside the
-    /// aisle band, or the heading further from the aisle's than a first leg bends
-    /// ([`MAX_START_HEADING_RAD`]).
+    /// Whether no paper move can start at `pose`: the footprint centre outside every
+    /// aisle's band, or the heading further from the holding aisle's than a first leg bends
+    /// ([`MAX_START_HEADING_RAD`]; in a garage of declared aisles
+    /// [`MID_TURN_HEADING_RAD`], as a fillet bends).
     pub fn is_off_aisle(&self, pose: Pose) -> bool {
         let g = self.kernel.lot().grid();
-        let dtheta = crate::model::angle::wrap_pi(pose.theta - g.frame.theta);
-        !g.holds(pose) || dtheta.abs() > MAX_START_HEADING_RAD
+        // In a garage a car that re-plans part-way through a junction's turn heads up to
+        // a right angle from the aisle it is in; the optimiser's first leg is then a
+        // fillet, not a start-slope quintic.
+        let bend = if g.single().is_some_and(|a| a.aisle == 0) {
+            MAX_START_HEADING_RAD
+        } else {
+            MID_TURN_HEADING_RAD
+        };
+        match g.holding(pose).and_then(|pos| g.aisles.get(pos)) {
+            Some(a) => crate::model::angle::wrap_pi(pose.theta - a.frame.theta).abs() > bend,
+            None => true,
+        }
     }
 
     /// Free-space connections from `pose` (hybrid A* in `world`) to those of `spaces`

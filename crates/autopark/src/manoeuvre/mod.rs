@@ -7,6 +7,7 @@ pub mod bays;
 pub mod cache;
 pub mod cache_key;
 pub mod feasibility;
+pub mod fillet;
 pub mod join;
 pub mod quintic;
 pub mod regions;

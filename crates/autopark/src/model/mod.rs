@@ -1,6 +1,7 @@
 //! What the planner reasons about: angles, the vehicle and its footprint (Eq. 1), paths of
 //! gear runs, parking spaces, and the checked scenario with its settings.
 
+pub mod aisle;
 pub mod angle;
 pub mod fleet;
 pub mod limits;

@@ -89,6 +89,10 @@ pub struct Scenario {
     /// single-car scenario, which then runs exactly as before.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub cars: Vec<crate::model::fleet::CarTask>,
+    /// The declared aisles of a garage (the `[[aisles]]` tables); empty for a lot whose
+    /// one aisle the kernel takes from its rows of spaces.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub aisles: Vec<crate::model::aisle::Aisle>,
 }
 
 impl Scenario {

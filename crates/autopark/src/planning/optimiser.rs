@@ -13,7 +13,10 @@
 
 use crate::collision::{Margins, ValidityChecker, World};
 use crate::manoeuvre::cache::SpaceCache;
-use crate::manoeuvre::join::{join, join_from_any};
+use crate::manoeuvre::fillet::Fillet;
+use crate::manoeuvre::join::{
+    join, join_from_any, MAX_START_HEADING_RAD, SPACING_M as JOIN_SPACING_M,
+};
 use crate::model::path::{Path, Segment};
 use crate::model::scenario::Scenario;
 use crate::model::vehicle::{Pose, Vehicle};
@@ -192,6 +195,10 @@ pub struct Optimiser<'a> {
     /// Per cache: whether the world holds an obstacle its manoeuvres were not checked
     /// against (then decoding checks the manoeuvre too, not only the approach).
     recheck: Vec<bool>,
+    /// Whether legs between poses of different headings are junction turns (a garage of
+    /// declared aisles); in a lot of one aisle such a leg stays infeasible, as the
+    /// paper's pieces make it.
+    turns: bool,
 }
 
 impl<'a> Optimiser<'a> {
@@ -209,7 +216,15 @@ impl<'a> Optimiser<'a> {
             world,
             caches,
             recheck,
+            turns: false,
         }
+    }
+
+    /// This optimiser with junction turns (fillets) between legs of different headings:
+    /// for a garage whose kernel routes cross junctions.
+    pub fn with_turns(mut self, turns: bool) -> Self {
+        self.turns = turns;
+        self
     }
 
     fn layout(routes: &[RouteSpec]) -> Result<BinaryLayout, PlanError> {
@@ -274,16 +289,31 @@ impl<'a> Optimiser<'a> {
             return hit;
         }
         let k = self.vehicle.kappa_max();
-        let joined = if leg == 0 {
-            join_from_any(from, to, k)
+        // Poses of two aisles (a junction's turn) are joined by a fillet; poses of one
+        // heading by the paper's pieces.
+        let dtheta = crate::model::angle::wrap_pi(to.theta - from.theta).abs();
+        let bend = if leg == 0 {
+            MAX_START_HEADING_RAD
         } else {
-            join(from, to, k)
+            1e-6
+        };
+        let joined = if self.turns && dtheta > bend {
+            Fillet::between(from, to, 1.0 / k)
+                .map(|f| vec![f.segment(JOIN_SPACING_M)])
+                .ok_or_else(|| {
+                    format!(
+                        "no forward turn of radius >= {:.2} m joins headings {:.1} deg apart",
+                        1.0 / k,
+                        dtheta.to_degrees()
+                    )
+                })
+        } else if leg == 0 {
+            join_from_any(from, to, k).map_err(|e| e.to_string())
+        } else {
+            join(from, to, k).map_err(|e| e.to_string())
         };
         let out = joined
-            .map_err(|e| Infeasible::Join {
-                leg,
-                reason: e.to_string(),
-            })
+            .map_err(|reason| Infeasible::Join { leg, reason })
             .and_then(|segs| {
                 let path = Path { segments: segs };
                 self.check(&path).map(|()| path.segments)

@@ -44,7 +44,8 @@ pub fn plan(
         }
     }
     let built = caches.caches(scenario, &ids);
-    let opt = Optimiser::new(&scenario.vehicle, &scenario.margins, world, &built);
+    let opt = Optimiser::new(&scenario.vehicle, &scenario.margins, world, &built)
+        .with_turns(!scenario.aisles.is_empty());
     match opt.optimise(pose, &routes, cfg) {
         Ok(p) => (routes, Ok(p)),
         Err(e) => {

@@ -181,7 +181,13 @@ impl<'a> Fleet<'a> {
         all_free.spaces.iter_mut().for_each(|s| s.occupied = false);
         all_free.cars.clear();
         let template = KernelRoutes::new(&all_free).map_err(|e| FleetError::Lot(e.to_string()))?;
-        let grid: AisleGrid = template.kernel().lot().grid().clone();
+        let network = template.kernel().lot().grid();
+        let grid: AisleGrid = network.single().cloned().ok_or_else(|| {
+            FleetError::Lot(format!(
+                "many cars run in lots of one aisle; this one declares {} ([[aisles]])",
+                network.aisles.len()
+            ))
+        })?;
         let map = ResourceMap::new(sc, &grid);
         let mut homes = BTreeSet::new();
         for c in &sc.cars {
