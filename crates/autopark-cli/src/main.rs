@@ -9,6 +9,9 @@ mod fleet;
 mod fleet_batch;
 mod fleet_report;
 mod fuzzy_cmd;
+mod live_feed;
+mod live_link;
+mod live_topics;
 mod lot_gen;
 mod net;
 mod paper;
@@ -19,6 +22,8 @@ mod plot;
 mod regions;
 mod report;
 mod run;
+mod sensor_sim;
+mod serve;
 mod tpcap;
 mod tpcap_all;
 mod tpcap_gen;
@@ -73,6 +78,10 @@ enum Command {
     LotGen(lot_gen::Args),
     /// Compare steering laws on the same plans and cars; write track_bench.csv, summary.json, tracking.png.
     TrackBench(track_bench::Args),
+    /// Run a scenario live: occupancy from the lot's sensors over MQTT, re-planning as it changes; pose, plans and status out.
+    Serve(serve::Args),
+    /// Publish a lot's sensors on the broker: the occupancy at the start, then seeded random arrivals and departures.
+    SensorSim(sensor_sim::Args),
     /// Run seeded random multi-car lots (many cars, the reservation net); write fleet_batch.csv, summary.json.
     FleetBatch(fleet_batch::Args),
 }
@@ -107,6 +116,8 @@ fn main() {
         Command::TpcapGen(a) => tpcap_gen::run(a),
         Command::LotGen(a) => lot_gen::run(a),
         Command::FleetBatch(a) => fleet_batch::run(a),
+        Command::Serve(a) => serve::run(a),
+        Command::SensorSim(a) => sensor_sim::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

@@ -69,13 +69,17 @@ pub fn run_scenario(
     let mut opts = SimOptions::from_scenario(sc);
     opts.guard = guard;
     let record = simulate(sc, ctrl, source.as_mut(), &opts);
+    write_outputs(sc, &record, &serde_json::to_string_pretty(&record)?, out)?;
+    Ok(record)
+}
+
+/// Writes `json` as `run.json`, the record's `trajectory.csv` and `report.html` into
+/// `out`; each file is written beside its name and renamed into place, so none is left
+/// half written.
+pub fn write_outputs(sc: &Scenario, record: &RunRecord, json: &str, out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    let json = out.join("run.json");
-    std::fs::write(&json, serde_json::to_string_pretty(&record)?)
-        .with_context(|| format!("writing {}", json.display()))?;
-    let csv_path = out.join("trajectory.csv");
-    let mut w = csv::Writer::from_path(&csv_path)
-        .with_context(|| format!("writing {}", csv_path.display()))?;
+    write_whole(&out.join("run.json"), json.as_bytes())?;
+    let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(["t", "x", "y", "theta", "phi", "v", "gear"])?;
     for s in &record.steps {
         w.write_record([
@@ -88,15 +92,37 @@ pub fn run_scenario(
             s.gear.to_string(),
         ])?;
     }
-    w.flush()?;
-    let html = out.join("report.html");
-    std::fs::write(&html, report::render(sc, &record)?)
-        .with_context(|| format!("writing {}", html.display()))?;
-    Ok(record)
+    let csv_bytes = w
+        .into_inner()
+        .map_err(|e| anyhow::anyhow!("trajectory.csv: {e}"))?;
+    write_whole(&out.join("trajectory.csv"), &csv_bytes)?;
+    write_whole(
+        &out.join("report.html"),
+        report::render(sc, record)?.as_bytes(),
+    )?;
+    Ok(())
+}
+
+/// Writes `bytes` to `path` through a temporary file beside it and a rename.
+pub fn write_whole(path: &Path, bytes: &[u8]) -> Result<()> {
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(".part");
+    let tmp = PathBuf::from(tmp);
+    std::fs::write(&tmp, bytes).with_context(|| format!("writing {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("writing {}", path.display()))
 }
 
 /// Prints the short summary of a run.
 pub fn print_summary(r: &RunRecord, out: &Path) {
+    print_outcome(r);
+    println!(
+        "wrote       {}/run.json, trajectory.csv, report.html",
+        out.display()
+    );
+}
+
+/// Prints what a run came to.
+pub fn print_outcome(r: &RunRecord) {
     println!("scenario    {}", r.scenario);
     println!(
         "outcome     {}{}",
@@ -124,10 +150,6 @@ pub fn print_summary(r: &RunRecord, out: &Path) {
         r.final_error_m, r.final_error_deg
     );
     println!("wall time   {:.0} ms", r.wall_ms);
-    println!(
-        "wrote       {}/run.json, trajectory.csv, report.html",
-        out.display()
-    );
 }
 
 /// `autopark run`.

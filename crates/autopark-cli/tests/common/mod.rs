@@ -1,6 +1,8 @@
 //! Helpers shared by the CLI tests: run the binary, find shipped files, check failures.
 #![allow(dead_code)] // each test binary uses its own subset
 
+pub mod broker;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 

@@ -134,6 +134,10 @@ pub struct ScenarioFile {
     /// Name.
     #[serde(default)]
     pub name: String,
+    /// The lot it happens in, as its sensors name it on the broker (`autopark/LOT/...`;
+    /// default: `name`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lot: Option<String>,
     /// One line on what it shows.
     #[serde(default)]
     pub description: String,
@@ -216,6 +220,7 @@ pub fn check(raw: ScenarioFile, file: &str) -> Result<Scenario, ScenarioError> {
         .resolve()
         .map_err(|(field, value, rule)| c.bad(format!("plant.{field}"), value, &rule))?;
     let mut scenario = Scenario {
+        lot: raw.lot.unwrap_or_else(|| raw.name.clone()),
         name: raw.name,
         description: raw.description,
         seed: raw.seed,

@@ -7,6 +7,8 @@ use crate::model::scenario::Scenario;
 use crate::model::world::{Obstacle, World};
 use std::collections::BTreeMap;
 
+pub use crate::model::space_state::SpaceState;
+
 /// Occupancy and appeared obstacles of one run.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct LotState {
@@ -49,6 +51,13 @@ impl LotState {
     pub fn occupy(&mut self, id: &str, t_s: f64) {
         self.occupied.insert(id.to_string(), true);
         self.occupied_at_s.insert(id.to_string(), t_s);
+    }
+
+    /// The space is empty again (a sensor said so): the world loses its parked car and
+    /// the kernel gets its `Free` token back.
+    pub fn free(&mut self, id: &str) {
+        self.occupied.insert(id.to_string(), false);
+        self.occupied_at_s.remove(id);
     }
 
     /// An obstacle appears.

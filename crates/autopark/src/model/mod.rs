@@ -10,5 +10,6 @@ pub mod plant;
 pub mod scenario;
 pub mod settings;
 pub mod space;
+pub mod space_state;
 pub mod vehicle;
 pub mod world;

@@ -44,6 +44,8 @@ pub enum EventKind {
     Occupy(String),
     /// An obstacle appears.
     Obstacle(Obstacle),
+    /// A sensor of the lot reports a space (live runs; not in scenario files).
+    Sensor(String, crate::model::space_state::SpaceState),
 }
 
 /// A checked timed event.
@@ -60,6 +62,10 @@ pub struct Event {
 pub struct Scenario {
     /// Name.
     pub name: String,
+    /// The lot it happens in, as its sensors name it (the scenario's name unless the
+    /// file says otherwise): the scenarios on one geometry share it.
+    #[serde(default)]
+    pub lot: String,
     /// Description.
     pub description: String,
     /// Seed.

@@ -169,26 +169,40 @@ pub(super) struct ClosedLoop<'a> {
     pub(super) lot: LotState,
     pub(super) pending: Vec<Event>,
     pub(super) events: Vec<EventRecord>,
-    plans: Vec<PlanRecord>,
+    pub(super) plans: Vec<PlanRecord>,
     pub(super) markings: Vec<MarkingRecord>,
     /// The source's fingerprint of the marking last compared (see
     /// [`RouteSource::marking_fingerprint`]).
     pub(super) last_fingerprint: Option<u64>,
-    steps: Vec<SimStep>,
+    pub(super) steps: Vec<SimStep>,
     pose: Pose,
-    t: f64,
+    pub(super) t: f64,
     collisions: usize,
     guard_stops: usize,
     touching_motions: usize,
     outcome: Outcome,
-    reason: String,
+    pub(super) reason: String,
     pub(super) target: Option<String>,
     final_err: (f64, f64),
     car: SimulatedCar,
+    /// The live clock and sensors, if the run is fed live (`live.rs`).
+    pub(super) feed: Option<&'a mut dyn super::live_feed::LiveFeed>,
+    /// The last cut was for the sensors' link: wait for it before planning again.
+    link_stop: bool,
+    /// Simulated time the car stood waiting for the link, s: added to the time limit,
+    /// which bounds driving, not waiting.
+    pub(super) stood_s: f64,
+    /// The target space whose taking cut the last drive (told to the feed with the plan
+    /// that follows).
+    pub(super) target_taken: Option<String>,
 }
 
 impl<'a> ClosedLoop<'a> {
-    fn new(scenario: &'a Scenario, source: &'a mut dyn RouteSource, opts: &'a SimOptions) -> Self {
+    pub(super) fn new(
+        scenario: &'a Scenario,
+        source: &'a mut dyn RouteSource,
+        opts: &'a SimOptions,
+    ) -> Self {
         let lot = LotState::new(scenario);
         let markings = vec![MarkingRecord {
             t: 0.0,
@@ -215,6 +229,10 @@ impl<'a> ClosedLoop<'a> {
             target: None,
             final_err: (f64::NAN, f64::NAN),
             car: SimulatedCar::new(opts.plant, opts.plant_seed),
+            feed: None,
+            link_stop: false,
+            stood_s: 0.0,
+            target_taken: None,
         }
     }
 
@@ -232,7 +250,7 @@ impl<'a> ClosedLoop<'a> {
     }
 
     /// Plans, drives and re-plans until the car parks, gives up or runs out of time.
-    fn run(&mut self, controller: &mut TwoStageController, caches: &dyn CacheSource) {
+    pub(super) fn run(&mut self, controller: &mut TwoStageController, caches: &dyn CacheSource) {
         loop {
             let Some((plan, index)) = self.plan_next(caches) else {
                 return;
@@ -246,7 +264,12 @@ impl<'a> ClosedLoop<'a> {
                 }
             };
             match self.replay(controller, &plan, index, &track, before) {
-                Replay::Cut => continue,
+                Replay::Cut => {
+                    if std::mem::take(&mut self.link_stop) && !self.wait_link() {
+                        return;
+                    }
+                    continue;
+                }
                 Replay::TimedOut => return,
                 Replay::Completed(last_t) => {
                     if !self.end_drive(&plan, &track, last_t) {
@@ -322,6 +345,7 @@ impl<'a> ClosedLoop<'a> {
         let index = self.plans.len();
         self.plans
             .push(PlanRecord::from_plan(self.t, &plan, plan_ms));
+        self.tell_plan();
         Some((plan, index))
     }
 
@@ -354,7 +378,13 @@ impl<'a> ClosedLoop<'a> {
             let abs_t = self.t + st.t;
             last_t = st.t;
             let applied = self.events.len();
+            let link_lost = self.poll_feed(abs_t, st.pose, st.v_mps);
             let mut interrupt = self.apply_due_events(abs_t, st.pose, plan);
+            if link_lost && interrupt.is_none() {
+                interrupt = Some("the sensors' link is lost".to_string());
+                self.link_stop = true;
+                self.event(abs_t, "link-lost", "the car stops until it returns".into());
+            }
             if self.events.len() != applied {
                 w = self.lot.world(self.scenario);
                 touches.iter_mut().for_each(|t| *t = None);
@@ -404,7 +434,7 @@ impl<'a> ClosedLoop<'a> {
                     }
                 }
                 self.event(self.t, "stop", format!("car stops: {why}"));
-                if self.t > self.opts.max_time_s {
+                if self.t > self.opts.max_time_s + self.stood_s {
                     self.outcome = Outcome::Timeout;
                     self.reason = format!("simulated time exceeded {} s", self.opts.max_time_s);
                     return Replay::TimedOut;
@@ -433,6 +463,9 @@ impl<'a> ClosedLoop<'a> {
             return false;
         }
         for (k, &(segment, st)) in tail.iter().enumerate() {
+            // A live run's clock paces the roll-out too; what the sensors say meanwhile
+            // waits in `pending` for the next drive's first step, as timed events do.
+            self.poll_feed(start_t + st.t, st.pose, st.v_mps);
             self.count_contact(w, st.pose);
             if let Some(&(_, next)) = tail.get(k + 1) {
                 if touch_between(&self.scenario.vehicle, w, st, next).is_some() {
@@ -485,7 +518,7 @@ impl<'a> ClosedLoop<'a> {
             track.final_distance_m,
             track.final_heading_error_rad.to_degrees(),
         );
-        if self.t > self.opts.max_time_s {
+        if self.t > self.opts.max_time_s + self.stood_s {
             self.outcome = Outcome::Timeout;
             self.reason = format!("simulated time exceeded {} s", self.opts.max_time_s);
         } else if track.reached && !track.reached_true {
@@ -540,7 +573,7 @@ impl<'a> ClosedLoop<'a> {
     }
 
     /// What `run.json` holds.
-    fn record(mut self, wall_ms: f64) -> RunRecord {
+    pub(super) fn record(mut self, wall_ms: f64) -> RunRecord {
         if self.outcome == Outcome::Parked && self.collisions > 0 {
             self.outcome = Outcome::Failed;
             self.reason = format!("{} steps touched an obstacle", self.collisions);

@@ -243,6 +243,7 @@ pub fn garage(spec: &GarageSpec) -> Result<ScenarioFile, GarageError> {
             spec.rows, spec.spaces_per_row, spec.kind
         )
         .to_lowercase(),
+        lot: None,
         description: format!(
             "Generated: {} row(s) of {} {:?} spaces along a {} m aisle, {:.0} % taken (seed {})",
             spec.rows,

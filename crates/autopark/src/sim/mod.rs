@@ -19,10 +19,14 @@ mod events;
 pub mod fleet;
 pub mod fleet_batch;
 mod fleet_plan;
+pub mod live;
+mod live_feed;
 pub mod lot_gen;
+pub mod sensor_schedule;
 pub mod tpcap;
 pub mod tpcap_gen;
 pub mod tpcap_score;
 pub mod track_bench;
 
 pub use closed_loop::{simulate, simulate_with_caches, SimOptions};
+pub use live::{simulate_live, LiveFeed, SpaceChange, Tick};
