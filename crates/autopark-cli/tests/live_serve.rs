@@ -421,10 +421,150 @@ fn ten_thousand_malformed_messages_are_counted_and_memory_stays_flat() {
         "flood: RSS {} kB before, {} kB after 10,000 malformed messages ({grown_kb:+} kB); peak {} kB",
         before.0, after.0, after.1
     );
-    assert!(grown_kb < 2048, "RSS grew by {grown_kb} kB");
+    // Measured: +16 to +24 kB. A payload kept per message (a leak) grows it by ~500 kB.
+    assert!(grown_kb < 256, "RSS grew by {grown_kb} kB");
     assert_eq!(
         err.matches("payload must be").count(),
         1,
         "logged once: {err}"
     );
+}
+
+#[test]
+fn stale_out_of_order_repeated_and_oversized_reports_are_counted_and_not_planned_into() {
+    if !broker::available("stale_out_of_order_repeated_and_oversized") {
+        return;
+    }
+    let dir = common::tmp("live-faults");
+    let b = Broker::start(&dir, "");
+    // S5 reported free before the start: the net is built on it and the car plans for
+    // it; no report follows, so after the time to live it is unknown.
+    b.publish(S5, "0", true);
+    let (rx, _sub) = b.messages(&[POSE]);
+    let scenario = common::repo(SCENARIO);
+    let tuned = common::repo("controllers/tuned-realistic.fll");
+    let out = dir.join("out");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_autopark"))
+        .args([
+            "serve",
+            scenario.to_str().expect("utf-8"),
+            "--broker",
+            &b.url(),
+            "--speed",
+            "10",
+            "--exit-when-done",
+            "--no-guard",
+            "--out",
+            out.to_str().expect("utf-8"),
+            "--plant",
+            "realistic",
+            "--curvature-reserve",
+            "0.2",
+            "--controller",
+            tuned.to_str().expect("utf-8"),
+            "--ttl-s",
+            "0.5",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("serve starts");
+    let s7 = "autopark/paper-lot/space/S7/occupied";
+    let mut sent = false;
+    let (ok, err) = drive(
+        &mut child,
+        &rx,
+        Duration::from_secs(240),
+        |topic, payload| {
+            if !sent && topic == POSE && pose_t(payload) >= 1.0 {
+                sent = true;
+                b.publish(s7, r#"{"occupied":1,"seq":3}"#, false);
+                b.publish(s7, r#"{"occupied":0,"seq":2}"#, false);
+                b.publish(s7, r#"{"occupied":1,"seq":4}"#, false);
+                b.publish(S5, &"0".repeat(5000), false);
+            }
+        },
+    );
+    assert!(ok, "serve failed: {err}");
+    let r = run_json(&out);
+    let c = &r["live"]["counters"];
+    assert_eq!(r["live"]["initial_reports"]["S5"], false, "{}", r["live"]);
+    assert_eq!(c["out_of_order"], 1, "{c}");
+    assert_eq!(c["duplicate"], 1, "{c}");
+    assert_eq!(c["oversized"], 1, "{c}");
+    assert_eq!(c["applied"], 2, "S5 at the start, S7 seq 3: {c}");
+    assert_eq!(c["expired"], 2, "S5 and S7: {c}");
+    let events = r["events"].as_array().expect("events");
+    let t_of = |kind: &str, detail: &str| {
+        events
+            .iter()
+            .find(|e| {
+                e["kind"] == kind && e["detail"].as_str().is_some_and(|d| d.starts_with(detail))
+            })
+            .and_then(|e| e["t"].as_f64())
+    };
+    let unknown_s5 = t_of("unknown", "S5").expect("S5 became unknown");
+    let taken_s7 = t_of("occupy", "S7 is taken").expect("S7 taken at seq 3");
+    let unknown_s7 = t_of("unknown", "S7").expect("S7 became unknown");
+    assert!(unknown_s7 > taken_s7);
+    // Never planned into once unknown: the first plan (on the fresh report) is for S5;
+    // S5 expires within 0.2 s of wall time into the run (0.5 s after its report, which
+    // came before the 0.3 s settle and the first plan), before any other plan, and
+    // every later plan targets another space.
+    let spaces: Vec<&str> = r["plans"]
+        .as_array()
+        .expect("plans")
+        .iter()
+        .filter_map(|p| p["space"].as_str())
+        .collect();
+    assert_eq!(spaces.first(), Some(&"S5"), "{spaces:?}");
+    assert!(
+        spaces.len() >= 2,
+        "no re-plan after S5 became unknown: {spaces:?}"
+    );
+    assert!(
+        spaces[1..].iter().all(|s| *s != "S5" && *s != "S7"),
+        "{spaces:?}"
+    );
+    let t_second = r["plans"][1]["t"].as_f64().expect("t");
+    assert!(
+        unknown_s5 <= t_second,
+        "S5 unknown at {unknown_s5}, re-plan at {t_second}"
+    );
+    assert_eq!(r["collisions"], 0);
+}
+
+#[test]
+fn an_unreachable_broker_is_a_clear_error_and_retry_backs_off() {
+    // No broker needed: a port nobody listens on.
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .and_then(|l| l.local_addr())
+        .map(|a| a.port())
+        .expect("a free port");
+    let url = format!("mqtt://127.0.0.1:{port}");
+    let scenario = common::repo(SCENARIO);
+    let sc = scenario.to_str().expect("utf-8");
+    let o = common::autopark(&["serve", sc, "--broker", &url, "--exit-when-done"]);
+    common::fails_naming(&o, "cannot reach the broker at");
+    common::fails_naming(&o, "after 1 attempt(s)");
+    let t0 = Instant::now();
+    let o = common::autopark(&["serve", sc, "--broker", &url, "--retry", "3"]);
+    common::fails_naming(&o, "after 3 attempt(s)");
+    // Backoff 0.25 s then 0.5 s between the three attempts.
+    assert!(
+        t0.elapsed() >= Duration::from_millis(700),
+        "{:?}",
+        t0.elapsed()
+    );
+    for (bad, rule) in [
+        ("http://127.0.0.1:1883", "must start with mqtt://"),
+        ("mqtt://127.0.0.1:0", "must be 1-65535"),
+        ("mqtt://:1883", "expected mqtt://HOST:PORT"),
+        ("mqtts://127.0.0.1:8883", "--tls-ca FILE"),
+    ] {
+        let o = common::autopark(&["serve", sc, "--broker", bad]);
+        common::fails_naming(&o, rule);
+    }
+    let o = common::autopark(&["serve", sc, "--broker", &url, "--speed", "0"]);
+    common::fails_naming(&o, "--speed 0: must be in (0, 1000]");
 }
