@@ -568,3 +568,91 @@ fn an_unreachable_broker_is_a_clear_error_and_retry_backs_off() {
     let o = common::autopark(&["serve", sc, "--broker", &url, "--speed", "0"]);
     common::fails_naming(&o, "--speed 0: must be in (0, 1000]");
 }
+
+#[test]
+fn sensor_sim_publishes_the_lots_occupancy_retained_then_seeded_changes() {
+    let lot = common::repo("scenarios/paper-lot.toml");
+    let lot = lot.to_str().expect("utf-8");
+    let dry = |seed: &str| {
+        let o = common::autopark(&[
+            "sensor-sim",
+            lot,
+            "--broker",
+            "mqtt://127.0.0.1:1",
+            "--seed",
+            seed,
+            "--changes-per-min",
+            "30",
+            "--duration-s",
+            "600",
+            "--dry-run",
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8(o.stdout).expect("utf-8")
+    };
+    let a = dry("3");
+    assert_eq!(a, dry("3"), "same seed, same schedule");
+    assert_ne!(a, dry("4"));
+    // paper-lot: S1, S3, S6, S8 taken at the start, S2, S4, S5, S7 free.
+    let start: Vec<&str> = a.lines().take(8).collect();
+    for (line, (id, occ)) in start.iter().zip([
+        ("S1", 1),
+        ("S2", 0),
+        ("S3", 1),
+        ("S4", 0),
+        ("S5", 0),
+        ("S6", 1),
+        ("S7", 0),
+        ("S8", 1),
+    ]) {
+        assert_eq!(
+            *line,
+            format!("0.000 autopark/paper-lot/space/{id}/occupied {occ}")
+        );
+    }
+    assert!(
+        a.lines().count() > 8 + 200,
+        "about 300 changes in 10 min at 30/min"
+    );
+    if !broker::available("sensor_sim_publishes") {
+        return;
+    }
+    let dir = common::tmp("live-sensor-sim");
+    let b = Broker::start(&dir, "");
+    let o = common::autopark(&[
+        "sensor-sim",
+        lot,
+        "--broker",
+        &b.url(),
+        "--changes-per-min",
+        "0",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // A subscriber arriving later gets the retained occupancy of every space.
+    let got = Command::new("mosquitto_sub")
+        .args([
+            "-h",
+            "127.0.0.1",
+            "-p",
+            &b.port.to_string(),
+            "-t",
+            "autopark/paper-lot/space/+/occupied",
+            "-v",
+            "-C",
+            "8",
+            "-W",
+            "10",
+        ])
+        .output()
+        .expect("mosquitto_sub runs");
+    let mut lines: Vec<String> = String::from_utf8_lossy(&got.stdout)
+        .lines()
+        .map(str::to_string)
+        .collect();
+    lines.sort();
+    let want: Vec<String> = start
+        .iter()
+        .map(|l| l.trim_start_matches("0.000 ").to_string())
+        .collect();
+    assert_eq!(lines, want);
+}
