@@ -169,14 +169,19 @@ impl Link {
         let (c, s, st) = (client.clone(), shared.clone(), stop.clone());
         let thread = std::thread::spawn(move || {
             let mut backoff = Duration::from_millis(250);
+            let mut closing = false;
             while !st.load(Ordering::Relaxed) {
                 match conn.recv_timeout(Duration::from_millis(100)) {
+                    Err(RecvTimeoutError::Timeout) if closing => break,
                     Err(RecvTimeoutError::Timeout) => {}
                     Err(RecvTimeoutError::Disconnected) => break,
+                    Ok(Err(_)) if closing => break,
                     Ok(Ok(rumqttc::Event::Outgoing(rumqttc::Outgoing::Disconnect))) => {
-                        // Our own disconnect (`close`): done, no reconnection.
+                        // Our own disconnect (`close`): polled on until the socket has
+                        // written what was queued before it (then it closes), no
+                        // reconnection.
                         lock(&s).link_up = false;
-                        break;
+                        closing = true;
                     }
                     Ok(Ok(ev)) => {
                         backoff = Duration::from_millis(250);

@@ -656,3 +656,57 @@ fn sensor_sim_publishes_the_lots_occupancy_retained_then_seeded_changes() {
         .collect();
     assert_eq!(lines, want);
 }
+
+#[test]
+fn broker_credentials_are_sent_and_a_refusal_is_a_clear_error() {
+    if !broker::available("broker_credentials") {
+        return;
+    }
+    let dir = common::tmp("live-auth");
+    std::fs::create_dir_all(&dir).expect("dir");
+    let pw = dir.join("passwd");
+    let made = Command::new("mosquitto_passwd")
+        .arg("-c")
+        .arg("-b")
+        .arg(&pw)
+        .args(["serve", "s3cret"])
+        .status()
+        .expect("mosquitto_passwd runs");
+    assert!(made.success());
+    let b = Broker::start(
+        &dir,
+        &format!("allow_anonymous false\npassword_file {}", pw.display()),
+    );
+    let scenario = common::repo(SCENARIO);
+    let out = dir.join("out");
+    let run = |user: Option<&str>, pass: &str| {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_autopark"));
+        cmd.args([
+            "serve",
+            scenario.to_str().expect("utf-8"),
+            "--broker",
+            &b.url(),
+        ])
+        .args([
+            "--speed",
+            "100",
+            "--exit-when-done",
+            "--plant",
+            "ideal",
+            "--settle-ms",
+            "50",
+        ])
+        .arg("--out")
+        .arg(&out)
+        .env("AUTOPARK_MQTT_PASSWORD", pass);
+        if let Some(u) = user {
+            cmd.args(["--username", u]);
+        }
+        cmd.output().expect("serve runs")
+    };
+    common::fails_naming(&run(None, ""), "cannot reach the broker");
+    common::fails_naming(&run(Some("serve"), "wrong"), "cannot reach the broker");
+    let o = run(Some("serve"), "s3cret");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(run_json(&out)["outcome"], "parked");
+}

@@ -51,11 +51,14 @@ impl Broker {
         std::fs::create_dir_all(dir).expect("broker dir");
         let port = free_port();
         let conf = dir.join(format!("mosquitto-{port}.conf"));
+        let anonymous = if extra.contains("allow_anonymous") {
+            ""
+        } else {
+            "allow_anonymous true\n"
+        };
         std::fs::write(
             &conf,
-            format!(
-                "listener {port} 127.0.0.1\nallow_anonymous true\npersistence false\n{extra}\n"
-            ),
+            format!("listener {port} 127.0.0.1\n{anonymous}persistence false\n{extra}\n"),
         )
         .expect("broker config");
         let mut b = Broker {
