@@ -159,5 +159,6 @@ pub(crate) fn ring(spec: &GarageSpec, row: &RowLayout) -> ScenarioFile {
         events: Vec::new(),
         cars: Vec::new(),
         aisles,
+        lot: None,
     }
 }
