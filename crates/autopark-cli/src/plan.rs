@@ -4,14 +4,12 @@
 use crate::plot::{bounds, draw_lot, init_font, size_for};
 use crate::plot::{car_outline, pe};
 use anyhow::{bail, Context, Result};
-use autopark::io::run_record::{SegmentRecord, VehicleRecord, WorldRecord};
-use autopark::manoeuvre::cache::LazyCaches;
-use autopark::model::lot_state::LotState;
+use autopark::io::plan_file::PlanFile;
 use autopark::model::path::Gear;
 use autopark::model::scenario::Scenario;
 use autopark::planning::optimiser::{GenerationRecord, OptimiserConfig, Plan, MAX_GA_EVALUATIONS};
+use autopark::sim::start_plan::plan_from_start;
 use plotters::prelude::*;
-use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// Arguments of `autopark plan`.
@@ -40,29 +38,6 @@ pub struct Args {
     /// Output directory: plan.json, history.csv, plan.png, convergence.png.
     #[arg(long, default_value = "out/plan")]
     out: PathBuf,
-}
-
-/// `plan.json`: the chosen plan with what a viewer needs to draw it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct PlanFile {
-    /// Target space id.
-    pub space: String,
-    /// The kernel's transitions of the chosen route.
-    pub route: Vec<String>,
-    /// D, metres.
-    pub length_m: f64,
-    /// N_g.
-    pub gear_changes: usize,
-    /// Sum |phi| over samples every 0.5 m, radians.
-    pub steer_sum_rad: f64,
-    /// Eq. 11 fitness within the final population.
-    pub fitness: f64,
-    /// The path: gear and poses `[x, y, theta]` per segment.
-    pub segments: Vec<SegmentRecord>,
-    /// The car.
-    pub vehicle: VehicleRecord,
-    /// Obstacles, occupied spaces included.
-    pub world: WorldRecord,
 }
 
 /// Parses `--weights W1,W2,W3`: three finite non-negative numbers, not all zero.
@@ -121,44 +96,22 @@ pub fn run(args: Args) -> Result<()> {
     let sc = crate::files::scenario(&args.scenario)
         .with_context(|| format!("loading {}", args.scenario.display()))?;
     let cfg = config(&args, &sc)?;
-    let lot = LotState::new(&sc);
-    let mut source = crate::run::route_source(&sc)?;
-    // Built for the spaces the kernel's routes lead to, when the plan first needs them.
-    let caches = LazyCaches::new();
-    let world = lot.world(&sc);
     let t1 = std::time::Instant::now();
     // As the simulator plans: the kernel's routes, with hybrid A* connections where
     // they cannot reach.
-    let (routes, planned) = autopark::planning::plan(
-        source.as_mut(),
-        &sc,
-        &world,
-        &caches,
-        sc.start,
-        lot.occupancy(),
-        &cfg,
-    );
-    let plan = planned.with_context(|| format!("planning {}", args.scenario.display()))?;
+    let started = plan_from_start(&sc, &cfg)
+        .with_context(|| format!("planning {}", args.scenario.display()))?;
+    let plan = &started.plan;
     let t_plan = t1.elapsed().as_secs_f64() * 1e3;
 
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating {}", args.out.display()))?;
-    let file = PlanFile {
-        space: plan.space.clone(),
-        route: plan.route.clone(),
-        length_m: plan.objectives.length_m,
-        gear_changes: plan.objectives.gear_changes,
-        steer_sum_rad: plan.objectives.steer_sum_rad,
-        fitness: plan.fitness,
-        segments: SegmentRecord::from_path(&plan.path, 1),
-        vehicle: VehicleRecord::from(&sc.vehicle),
-        world: WorldRecord::from(&world),
-    };
+    let file = PlanFile::new(plan, &sc, &started.world);
     let json = args.out.join("plan.json");
     std::fs::write(&json, serde_json::to_string_pretty(&file)?)
         .with_context(|| format!("writing {}", json.display()))?;
     write_history(&args.out.join("history.csv"), &plan.history)?;
-    draw_plan(&args.out.join("plan.png"), &sc, &plan)?;
+    draw_plan(&args.out.join("plan.png"), &sc, plan)?;
     draw_convergence(
         &args.out.join("convergence.png"),
         &plan.history,
@@ -170,7 +123,7 @@ pub fn run(args: Args) -> Result<()> {
         "GA           population {}, {} generations, seed {}, weights {:?}",
         cfg.population, cfg.generations, cfg.seed, cfg.weights
     );
-    println!("routes       {} offered", routes.len());
+    println!("routes       {} offered", started.routes_offered);
     println!("space        {}", plan.space);
     println!("route        {}", plan.route.join(" -> "));
     println!("length D     {:.2} m", plan.objectives.length_m);
@@ -184,7 +137,7 @@ pub fn run(args: Args) -> Result<()> {
             cfg.generations
         );
     }
-    let (computed, moved) = caches.computed_and_moved();
+    let (computed, moved) = started.caches_computed_and_moved;
     println!(
         "time         {t_plan:.1} ms (kernel routes, {computed} manoeuvre caches computed and {moved} moved, GA)"
     );

@@ -4,10 +4,7 @@ use crate::report;
 use anyhow::{Context, Result};
 use autopark::control::TwoStageController;
 use autopark::io::run_record::RunRecord;
-use autopark::kernel::routes::KernelRoutes;
 use autopark::model::scenario::Scenario;
-use autopark::planning::route::RouteSource;
-use autopark::sim::{simulate, SimOptions};
 use std::path::{Path, PathBuf};
 
 /// The demo scenario (the paper's movie 3), built in so `demo` runs from anywhere.
@@ -50,13 +47,6 @@ pub struct DemoArgs {
     plant: crate::common::PlantArgs,
 }
 
-/// The route source the CLI uses: the lot's Petri net kernel.
-pub fn route_source(sc: &Scenario) -> Result<Box<dyn RouteSource>> {
-    let k = KernelRoutes::new(sc)
-        .with_context(|| format!("building the Petri net kernel of {}", sc.name))?;
-    Ok(Box::new(k))
-}
-
 /// Runs a scenario (with the safety guard when `guard`) and writes `run.json`,
 /// `trajectory.csv` and `report.html`.
 pub fn run_scenario(
@@ -65,10 +55,8 @@ pub fn run_scenario(
     out: &Path,
     guard: bool,
 ) -> Result<RunRecord> {
-    let mut source = route_source(sc)?;
-    let mut opts = SimOptions::from_scenario(sc);
-    opts.guard = guard;
-    let record = simulate(sc, ctrl, source.as_mut(), &opts);
+    let record = autopark::sim::run_scenario(sc, ctrl, guard)
+        .with_context(|| format!("building the Petri net kernel of {}", sc.name))?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let json = out.join("run.json");
     std::fs::write(&json, serde_json::to_string_pretty(&record)?)

@@ -3,6 +3,7 @@
 pub mod batch_row;
 pub mod fleet_record;
 pub mod fleet_toml;
+pub mod plan_file;
 pub mod plant_table;
 pub mod pose_file;
 pub mod run_record;

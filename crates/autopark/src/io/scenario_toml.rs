@@ -175,11 +175,16 @@ pub struct ScenarioFile {
 
 /// Parses and checks scenario text; `file` names it in errors.
 pub fn parse(text: &str, file: &str) -> Result<Scenario, ScenarioError> {
-    let raw: ScenarioFile = toml::from_str(text).map_err(|e| ScenarioError::Parse {
+    check(parse_raw(text, file)?, file)
+}
+
+/// Parses scenario text into the file's fields, unchecked (what [`check`] takes; the
+/// Python package keeps it for `Scenario.to_dict`).
+pub fn parse_raw(text: &str, file: &str) -> Result<ScenarioFile, ScenarioError> {
+    toml::from_str(text).map_err(|e| ScenarioError::Parse {
         file: file.to_string(),
         message: e.to_string().trim_end().replace('\n', "\n  "),
-    })?;
-    check(raw, file)
+    })
 }
 
 /// The file as TOML text (what `parse` reads back).

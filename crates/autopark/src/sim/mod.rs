@@ -20,9 +20,12 @@ pub mod fleet;
 pub mod fleet_batch;
 mod fleet_plan;
 pub mod lot_gen;
+mod scenario_run;
+pub mod start_plan;
 pub mod tpcap;
 pub mod tpcap_gen;
 pub mod tpcap_score;
 pub mod track_bench;
 
 pub use closed_loop::{simulate, simulate_with_caches, SimOptions};
+pub use scenario_run::run_scenario;

@@ -147,6 +147,34 @@ pub fn run_batch(
     Ok((rows, store))
 }
 
+/// Runs the batch's runs `indices` only (a chunk of a batch split across processes or
+/// machines, as the Python package's Ray engine does). A run depends on the batch seed
+/// and its index alone, so the rows are those [`run_batch`] gives for the same indices.
+/// `cfg.runs` is the whole batch's size and bounds `indices`; `cfg.time_limit_s` is not
+/// applied (the caller bounds a chunk).
+pub fn run_range(
+    base: &Scenario,
+    cfg: &BatchConfig,
+    indices: std::ops::Range<u64>,
+    controller: &TwoStageController,
+) -> Result<Vec<BatchRow>, BatchError> {
+    use rayon::prelude::*;
+    cfg.validate()?;
+    if indices.start > indices.end || indices.end > cfg.runs as u64 {
+        return Err(BatchError::Invalid {
+            field: "indices".into(),
+            value: format!("{}..{}", indices.start, indices.end),
+            rule: format!("must be a range within 0..{} (the batch's runs)", cfg.runs),
+        });
+    }
+    let store = CacheStore::new(base, cfg.cache);
+    let kernel = Kernel::new(base).ok();
+    Ok(indices
+        .into_par_iter()
+        .map(|i| run_one(base, cfg, i, controller, &store, kernel.as_ref()))
+        .collect())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
