@@ -1,0 +1,48 @@
+"""tpcap.load / solve / score against `autopark tpcap` and `autopark tpcap-score` on the
+shipped benchmark case (shared/benchmarks/tpcap beside the repository)."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+import autopark as ap
+from conftest import blank_timings, run_cli
+
+
+@pytest.fixture(scope="module")
+def case_path(root):
+    p = root.parent / "shared/benchmarks/tpcap/Case1.csv"
+    if not p.is_file():
+        pytest.skip(f"no TPCAP case at {p}")
+    return p
+
+
+def test_solve_and_score_equal_the_cli(case_path, autopark_bin, tmp_path):
+    run_cli(autopark_bin, "tpcap", str(case_path), "--out", str(tmp_path))
+    case = ap.tpcap.load(case_path)
+    sol = ap.tpcap.solve(case)
+    assert sol.solution_csv == (tmp_path / "solution.csv").read_text()
+    with open(tmp_path / "score.json") as f:
+        cli_score = json.load(f)
+    assert blank_timings(sol.score()) == blank_timings(cli_score)
+    assert cli_score["reached"] is True
+    with open(tmp_path / "run.json") as f:
+        assert blank_timings(sol.record) == blank_timings(json.load(f))
+    with open(tmp_path / "trajectory.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == len(sol.trajectory)
+    for name in ("t", "x", "y", "theta", "v", "phi", "a", "omega"):
+        assert [f"{v:.6f}" for v in sol.trajectory[name]] == [r[name] for r in rows], name
+    # An array scores as the same rows do.
+    assert blank_timings(ap.tpcap.score(case, sol.solution)) == blank_timings(cli_score)
+
+
+def test_a_bad_solution_row_is_named(case_path):
+    case = ap.tpcap.load(case_path)
+    rows = np.array([[0.0, 1.0, 2.0, 0.0], [0.1, np.nan, 2.0, 0.0]])
+    with pytest.raises(ap.AutoparkError, match="line 3"):
+        ap.tpcap.score(case, rows)
