@@ -1,0 +1,152 @@
+"""autopark's fuzzy engine against pyfuzzylite and scikit-fuzzy on the shipped FLL
+(controllers/paper-unoptimised.fll): agreement at random points, and throughput.
+
+Run in a throwaway virtual environment (not part of the test suite: it needs two more
+packages from PyPI):
+
+    python3 -m venv /tmp/fz && /tmp/fz/bin/pip install ./python pyfuzzylite scikit-fuzzy
+    /tmp/fz/bin/python python/bench/fuzzy_vs_pyfuzzylite.py [--points 100000] [--check 200]
+
+One evaluation is one inference of the whole engine: the four inputs u1, u2, d_e,
+theta_e_in in, both outputs theta_e (rule block stage1) and phi (stage2) out. The
+scikit-fuzzy engine is built here from the same FLL (the same triangles, the ramp as a
+trapezoid, the same rules, min/max, centroid).
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import time
+from pathlib import Path
+
+import numpy as np
+
+import autopark as ap
+
+FLL = Path(__file__).resolve().parents[2] / "controllers" / "paper-unoptimised.fll"
+RANGES = {"u1": (-180, 180), "u2": (-180, 180), "d_e": (0, 30), "theta_e_in": (-180, 180)}
+
+
+def points(n: int, seed: int) -> dict:
+    rng = np.random.default_rng(seed)
+    return {k: rng.uniform(a, b, n) for k, (a, b) in RANGES.items()}
+
+
+def pyfuzzylite_engine(text: str):
+    import fuzzylite as fl
+
+    return fl.FllImporter().from_string(text)
+
+
+def pyfuzzylite_eval(engine, pts: dict, i: int) -> tuple:
+    for k, v in pts.items():
+        engine.input_variable(k).value = float(v[i])
+    engine.process()
+    return float(np.ravel(engine.output_variable("theta_e").value)[0]), float(np.ravel(engine.output_variable("phi").value)[0])
+
+
+def skfuzzy_system(text: str):
+    """The FLL's variables, terms and rules as a scikit-fuzzy control system."""
+    import skfuzzy as fuzz
+    from skfuzzy import control as ctrl
+
+    variables, current = {}, None
+    for line in text.splitlines():
+        m = re.match(r"(InputVariable|OutputVariable): (\w+)", line)
+        if m:
+            current = m.group(2)
+            variables[current] = {"kind": m.group(1), "terms": {}}
+            continue
+        m = re.match(r"\s+range: (\S+) (\S+)", line)
+        if m and current:
+            variables[current]["range"] = (float(m.group(1)), float(m.group(2)))
+        m = re.match(r"\s+term: (\w+) (Triangle|Ramp) (.*)", line)
+        if m and current:
+            variables[current]["terms"][m.group(1)] = (m.group(2), [float(x) for x in m.group(3).split()])
+        if line.startswith("RuleBlock"):
+            current = None
+    objs = {}
+    for name, v in variables.items():
+        lo, hi = v["range"]
+        universe = np.linspace(lo, hi, 1001)
+        obj = (ctrl.Antecedent if v["kind"] == "InputVariable" else ctrl.Consequent)(universe, name)
+        if v["kind"] == "OutputVariable":
+            obj.defuzzify_method = "centroid"
+        for t, (shape, p) in v["terms"].items():
+            if shape == "Triangle":
+                obj[t] = fuzz.trimf(universe, p)
+            else:
+                a, b = p
+                obj[t] = fuzz.trapmf(universe, [a, b, hi + 1, hi + 2])
+        objs[name] = obj
+    rules = []
+    for m in re.finditer(r"rule: if (\w+) is (\w+) and (\w+) is (\w+) then (\w+) is (\w+)", text):
+        a, ta, b, tb, c, tc = m.groups()
+        rules.append(ctrl.Rule(objs[a][ta] & objs[b][tb], objs[c][tc]))
+    return ctrl.ControlSystemSimulation(ctrl.ControlSystem(rules))
+
+
+def main() -> None:
+    a = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    a.add_argument("--points", type=int, default=100_000)
+    a.add_argument("--check", type=int, default=200)
+    a.add_argument("--seed", type=int, default=1)
+    a.add_argument("--resolution-factor", type=int, default=10,
+                   help="pyfuzzylite's resolution for the agreement check, times the FLL's")
+    args = a.parse_args()
+    text = FLL.read_text()
+    engine = ap.fuzzy.Engine.from_fll(FLL)
+    ranges = {n: hi - lo for n, lo, hi in engine.outputs}
+    pts = points(args.points, args.seed)
+
+    t0 = time.perf_counter()
+    mine = engine.evaluate(**pts)
+    t_mine = time.perf_counter() - t0
+
+    rng = np.random.default_rng(args.seed + 1)
+    idx = rng.choice(args.points, size=args.check, replace=False)
+
+    def compare(fl_text: str):
+        fle = pyfuzzylite_engine(fl_text)
+        worst = {n: 0.0 for n in ranges}
+        t0 = time.perf_counter()
+        for i in idx:
+            te, phi = pyfuzzylite_eval(fle, pts, int(i))
+            for n, v in (("theta_e", te), ("phi", phi)):
+                worst[n] = max(worst[n], abs(mine[n][i] - v) / ranges[n])
+        return worst, (time.perf_counter() - t0) / args.check
+
+    # pyfuzzylite integrates the centroid by the midpoint rule over `Centroid N` samples;
+    # autopark's centroid of a piecewise-linear aggregate is exact. At the FLL's own
+    # N = 1000 the difference is pyfuzzylite's integration error (O(1/N^2)); at N x 10
+    # it shrinks a hundredfold, which shows the two engines agree.
+    worst_own, t_fl = compare(text)
+    fine = args.resolution_factor
+    text_fine = re.sub(r"Centroid (\d+)", lambda m: f"Centroid {int(m.group(1)) * fine}", text)
+    worst, _ = compare(text_fine)
+
+    sk = skfuzzy_system(text)
+    n_sk = min(args.check, 50)
+    t0 = time.perf_counter()
+    for i in idx[:n_sk]:
+        for k, v in pts.items():
+            sk.input[k] = float(v[i])
+        sk.compute()
+    t_sk = (time.perf_counter() - t0) / n_sk
+
+    per_mine = t_mine / args.points
+    print(f"autopark     {args.points} points in {t_mine:.3f} s: {per_mine * 1e6:.3f} us per evaluation (2 cores)")
+    print(f"pyfuzzylite  {args.check} points: {t_fl * 1e3:.3f} ms per evaluation (the FLL's Centroid 1000); "
+          f"worst |difference| / output range: theta_e {worst_own['theta_e']:.2e}, phi {worst_own['phi']:.2e}")
+    print(f"pyfuzzylite  at Centroid {1000 * fine}: worst |difference| / output range: "
+          f"theta_e {worst['theta_e']:.2e}, phi {worst['phi']:.2e}")
+    print(f"scikit-fuzzy {n_sk} points: {t_sk * 1e3:.3f} ms per evaluation")
+    print(f"ratio        pyfuzzylite / autopark {t_fl / per_mine:,.0f}x; scikit-fuzzy / autopark {t_sk / per_mine:,.0f}x")
+    ok = all(w <= 1e-6 for w in worst.values())
+    print("agreement    " + ("within 1e-6 of the output range" if ok else "NOT within 1e-6 of the output range"))
+    raise SystemExit(0 if ok else 1)
+
+
+if __name__ == "__main__":
+    main()
