@@ -100,9 +100,9 @@ def main() -> None:
     ranges = {n: hi - lo for n, lo, hi in engine.outputs}
     pts = points(args.points, args.seed)
 
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     mine = engine.evaluate(**pts)
-    t_mine = time.perf_counter() - t0
+    t_mine, c_mine = time.perf_counter() - t0, time.process_time() - c0
 
     rng = np.random.default_rng(args.seed + 1)
     idx = rng.choice(args.points, size=args.check, replace=False)
@@ -110,12 +110,12 @@ def main() -> None:
     def compare(fl_text: str):
         fle = pyfuzzylite_engine(fl_text)
         worst = {n: 0.0 for n in ranges}
-        t0 = time.perf_counter()
+        c0 = time.process_time()
         for i in idx:
             te, phi = pyfuzzylite_eval(fle, pts, int(i))
             for n, v in (("theta_e", te), ("phi", phi)):
                 worst[n] = max(worst[n], abs(mine[n][i] - v) / ranges[n])
-        return worst, (time.perf_counter() - t0) / args.check
+        return worst, (time.process_time() - c0) / args.check
 
     # pyfuzzylite integrates the centroid by the midpoint rule over `Centroid N` samples;
     # autopark's centroid of a piecewise-linear aggregate is exact. At the FLL's own
@@ -128,20 +128,22 @@ def main() -> None:
 
     sk = skfuzzy_system(text)
     n_sk = min(args.check, 50)
-    t0 = time.perf_counter()
+    c0 = time.process_time()
     for i in idx[:n_sk]:
         for k, v in pts.items():
             sk.input[k] = float(v[i])
         sk.compute()
-    t_sk = (time.perf_counter() - t0) / n_sk
+    t_sk = (time.process_time() - c0) / n_sk
 
-    per_mine = t_mine / args.points
-    print(f"autopark     {args.points} points in {t_mine:.3f} s: {per_mine * 1e6:.3f} us per evaluation (2 cores)")
-    print(f"pyfuzzylite  {args.check} points: {t_fl * 1e3:.3f} ms per evaluation (the FLL's Centroid 1000); "
+    # CPU time (all threads of the process), so that the ratios hold on a loaded machine.
+    per_mine = c_mine / args.points
+    print(f"autopark     {args.points} points in {t_mine:.3f} s wall, {c_mine:.3f} s CPU: "
+          f"{per_mine * 1e6:.3f} us CPU per evaluation (input copies and all)")
+    print(f"pyfuzzylite  {args.check} points: {t_fl * 1e3:.3f} ms CPU per evaluation (the FLL's Centroid 1000); "
           f"worst |difference| / output range: theta_e {worst_own['theta_e']:.2e}, phi {worst_own['phi']:.2e}")
     print(f"pyfuzzylite  at Centroid {1000 * fine}: worst |difference| / output range: "
           f"theta_e {worst['theta_e']:.2e}, phi {worst['phi']:.2e}")
-    print(f"scikit-fuzzy {n_sk} points: {t_sk * 1e3:.3f} ms per evaluation")
+    print(f"scikit-fuzzy {n_sk} points: {t_sk * 1e3:.3f} ms CPU per evaluation")
     print(f"ratio        pyfuzzylite / autopark {t_fl / per_mine:,.0f}x; scikit-fuzzy / autopark {t_sk / per_mine:,.0f}x")
     ok = all(w <= 1e-6 for w in worst.values())
     print("agreement    " + ("within 1e-6 of the output range" if ok else "NOT within 1e-6 of the output range"))

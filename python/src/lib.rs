@@ -26,7 +26,8 @@ pub(crate) fn error(e: impl std::fmt::Display) -> PyErr {
     AutoparkError::new_err(e.to_string())
 }
 
-/// Parses the JSON text the library serialised (its records) into Python objects.
+/// A library record as JSON text, as the CLI writes it (NaN as null); the Python side
+/// reads it with `json.loads`, so that `to_dict()` equals the CLI's file.
 pub(crate) fn to_json(value: &impl serde::Serialize) -> PyResult<String> {
     serde_json::to_string(value).map_err(error)
 }
