@@ -34,25 +34,28 @@ def drop_plan_ms(rows):
 
 def main() -> None:
     a = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    a.add_argument("--bin", required=True)
+    a.add_argument("--bin", help="the autopark binary; without it the rows are not compared")
     a.add_argument("--runs", type=int, default=2000)
     a.add_argument("--seed", type=int, default=1)
     a.add_argument("--chunk-size", type=int, default=50)
+    a.add_argument("--workers", default="1,2", help="worker counts to time, comma-separated")
     args = a.parse_args()
     scenario = ROOT / "scenarios" / "paper-lot.toml"
     sc = ap.Scenario.from_toml(scenario)
 
-    with tempfile.TemporaryDirectory() as out:
-        t0 = time.perf_counter()
-        subprocess.run([args.bin, "batch", str(scenario), "--runs", str(args.runs), "--seed",
-                        str(args.seed), *CLI, "--out", out], check=True, capture_output=True)
-        t_cli = time.perf_counter() - t0
-        with open(Path(out) / "batch.csv", newline="") as f:
-            cli_rows = list(csv.reader(f))
+    cli_rows, t_cli = None, None
+    if args.bin:
+        with tempfile.TemporaryDirectory() as out:
+            t0 = time.perf_counter()
+            subprocess.run([args.bin, "batch", str(scenario), "--runs", str(args.runs), "--seed",
+                            str(args.seed), *CLI, "--out", out], check=True, capture_output=True)
+            t_cli = time.perf_counter() - t0
+            with open(Path(out) / "batch.csv", newline="") as f:
+                cli_rows = list(csv.reader(f))
 
     times = {}
     same = True
-    for workers in (1, 2):
+    for workers in [int(w) for w in args.workers.split(",")]:
         ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
         try:
             r = ap.batch.run(sc, runs=args.runs, seed=args.seed, **ARGS, engine="ray",
@@ -60,12 +63,14 @@ def main() -> None:
         finally:
             ray.shutdown()
         times[workers] = r.wall_s
-        ok = drop_plan_ms(r.csv_rows()) == drop_plan_ms(cli_rows)
+        ok = cli_rows is None or drop_plan_ms(r.csv_rows()) == drop_plan_ms(cli_rows)
         same &= ok
         print(f"ray, {workers} worker(s): {args.runs} runs in {r.wall_s:.1f} s "
-              f"({args.runs / r.wall_s:.1f} runs/s), rows identical to autopark batch: {ok}")
-    print(f"autopark batch (2 threads): {t_cli:.1f} s ({args.runs / t_cli:.1f} runs/s)")
-    print(f"speed-up 1 -> 2 Ray workers: {times[1] / times[2]:.2f}x")
+              f"({args.runs / r.wall_s:.1f} runs/s), rows identical to autopark batch: {ok if cli_rows else 'not compared'}")
+    if t_cli is not None:
+        print(f"autopark batch (2 threads): {t_cli:.1f} s ({args.runs / t_cli:.1f} runs/s)")
+    if 1 in times and 2 in times:
+        print(f"speed-up 1 -> 2 Ray workers: {times[1] / times[2]:.2f}x")
     raise SystemExit(0 if same else 1)
 
 
