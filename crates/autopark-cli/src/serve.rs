@@ -254,7 +254,8 @@ pub fn run(args: Args) -> Result<()> {
             }
         }
     }
-    let mut source = crate::run::route_source(&sc)?;
+    let mut source = autopark::kernel::routes::KernelRoutes::new(&sc)
+        .with_context(|| format!("building the Petri net kernel of {}", sc.name))?;
     let mut sim = SimOptions::from_scenario(&sc);
     sim.guard = !args.plant.no_guard;
     let feed_opts = FeedOptions {
@@ -270,7 +271,7 @@ pub fn run(args: Args) -> Result<()> {
         args.speed,
         initial.len()
     );
-    let record = simulate_live(&sc, &mut ctrl, source.as_mut(), &sim, &mut feed);
+    let record = simulate_live(&sc, &mut ctrl, &mut source, &sim, &mut feed);
     let outcome = serde_json::to_value(record.outcome)?;
     feed.publish_status(
         outcome.as_str().unwrap_or("done"),

@@ -24,7 +24,9 @@ pub mod live;
 mod live_feed;
 pub mod lot_gen;
 pub mod ring_garage;
+mod scenario_run;
 pub mod sensor_schedule;
+pub mod start_plan;
 pub mod tpcap;
 pub mod tpcap_gen;
 pub mod tpcap_score;
@@ -32,3 +34,4 @@ pub mod track_bench;
 
 pub use closed_loop::{simulate, simulate_with_caches, SimOptions};
 pub use live::{simulate_live, LiveFeed, SpaceChange, Tick};
+pub use scenario_run::run_scenario;
