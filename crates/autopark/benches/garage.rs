@@ -1,5 +1,7 @@
 //! Garages of 10, 100 and 1,000 spaces (and 10,000 with `GARAGE_10K=1`): two rows of
-//! parallel spaces along one aisle, 70 % taken (`sim::lot_gen`, seed 1). Measured apart:
+//! parallel spaces along one aisle (group `garage`), and ring garages of several one-way
+//! aisles with perpendicular bays (group `ring`: 5 x 2, 4 x 25, 10 x 100, 20 x 500 rows x
+//! spaces, as `LAYOUT=ring scripts/garage-scale.sh`), 70 % taken (seed 1). Measured apart:
 //! the lot net (geometry, net, M0), and a whole run from the start to parked on the
 //! ideal car (the kernel's routes, the candidate spaces' caches built lazily, the GA,
 //! the drive), each iteration with an empty cache store.
@@ -15,23 +17,47 @@ use autopark::sim::{simulate_with_caches, SimOptions};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 
 fn lot(spaces: usize) -> Scenario {
-    let spec = GarageSpec {
+    parse(&GarageSpec {
         spaces_per_row: spaces / 2,
         ..GarageSpec::default()
+    })
+}
+
+fn ring(spaces: usize) -> Scenario {
+    let rows = match spaces {
+        10 => 5,
+        100 => 4,
+        10_000 => 20,
+        _ => 10,
     };
-    let text = scenario_toml::to_text(&garage(&spec).expect("spec")).expect("toml");
+    parse(&GarageSpec {
+        rows,
+        spaces_per_row: spaces / rows,
+        kind: autopark::model::space::SpaceKind::Perpendicular,
+        ..GarageSpec::default()
+    })
+}
+
+fn parse(spec: &GarageSpec) -> Scenario {
+    let text = scenario_toml::to_text(&garage(spec).expect("spec")).expect("toml");
     scenario_toml::parse(&text, "garage").expect("garage")
 }
 
 fn garages(c: &mut Criterion) {
+    for (group, make) in [("garage", lot as fn(usize) -> Scenario), ("ring", ring)] {
+        bench_group(c, group, make);
+    }
+}
+
+fn bench_group(c: &mut Criterion, group: &str, make: fn(usize) -> Scenario) {
     let mut sizes = vec![10, 100, 1000];
     if std::env::var_os("GARAGE_10K").is_some() {
         sizes.push(10_000);
     }
-    let mut g = c.benchmark_group("garage");
+    let mut g = c.benchmark_group(group);
     g.sample_size(10);
     for n in sizes {
-        let sc = lot(n);
+        let sc = make(n);
         g.bench_with_input(BenchmarkId::new("lot_net", n), &sc, |b, sc| {
             b.iter(|| KernelRoutes::new(sc).expect("lot net"))
         });
