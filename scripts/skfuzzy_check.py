@@ -129,7 +129,7 @@ def fuzzylite_check(fll, grid):
             worst[k] = max(worst[k], 100.0 * abs(ref - ours) / rng)
     print(f"pyfuzzylite {fl.__version__} loaded the FLL file ({len(engine.rule_blocks)} rule blocks, "
           f"{sum(len(b.rules) for b in engine.rule_blocks)} rules); max |autopark - fuzzylite| = "
-          f"{worst[1]:.2e} % (stage 1), {worst[2]:.2e} % (stage 2) of range (fuzzylite samples the centroid at 1000 points)")
+          f"{worst[1]:.2e} % (stage 1), {worst[2]:.2e} % (stage 2) of range (fuzzylite samples the centroid at the file's Centroid N points)")
     return max(worst.values()) <= LIMIT_PERCENT
 
 

@@ -92,8 +92,8 @@ def main() -> None:
     a.add_argument("--points", type=int, default=100_000)
     a.add_argument("--check", type=int, default=200)
     a.add_argument("--seed", type=int, default=1)
-    a.add_argument("--resolution-factor", type=int, default=10,
-                   help="pyfuzzylite's resolution for the agreement check, times the FLL's")
+    a.add_argument("--coarse", type=int, default=1000,
+                   help="also time and compare pyfuzzylite at this `Centroid N` (the FLL says 10000)")
     args = a.parse_args()
     text = FLL.read_text()
     engine = ap.fuzzy.Engine.from_fll(FLL)
@@ -118,13 +118,16 @@ def main() -> None:
         return worst, (time.process_time() - c0) / args.check
 
     # pyfuzzylite integrates the centroid by the midpoint rule over `Centroid N` samples;
-    # autopark's centroid of a piecewise-linear aggregate is exact. At the FLL's own
-    # N = 1000 the difference is pyfuzzylite's integration error (O(1/N^2)); at N x 10
-    # it shrinks a hundredfold, which shows the two engines agree.
-    worst_own, t_fl = compare(text)
-    fine = args.resolution_factor
-    text_fine = re.sub(r"Centroid (\d+)", lambda m: f"Centroid {int(m.group(1)) * fine}", text)
-    worst, _ = compare(text_fine)
+    # autopark's centroid of a piecewise-linear aggregate is exact, so its N is unused. The
+    # shipped FLL says N = 10000 (`control::rules::EXPORTED_RESOLUTION`), at which
+    # pyfuzzylite's O(1/N^2) integration error is under 1e-6 of the range; at the coarser N
+    # it is about a hundred times larger, and pyfuzzylite about ten times faster, so the
+    # throughput ratio is given at both, and the headline at the coarse (faster) one.
+    own = re.search(r"Centroid (\d+)", text)
+    own_n = int(own.group(1)) if own else 0
+    worst, t_fl_own = compare(text)
+    text_coarse = re.sub(r"Centroid (\d+)", f"Centroid {args.coarse}", text)
+    worst_coarse, t_fl = compare(text_coarse)
 
     sk = skfuzzy_system(text)
     n_sk = min(args.check, 50)
@@ -139,12 +142,16 @@ def main() -> None:
     per_mine = c_mine / args.points
     print(f"autopark     {args.points} points in {t_mine:.3f} s wall, {c_mine:.3f} s CPU: "
           f"{per_mine * 1e6:.3f} us CPU per evaluation (input copies and all)")
-    print(f"pyfuzzylite  {args.check} points: {t_fl * 1e3:.3f} ms CPU per evaluation (the FLL's Centroid 1000); "
-          f"worst |difference| / output range: theta_e {worst_own['theta_e']:.2e}, phi {worst_own['phi']:.2e}")
-    print(f"pyfuzzylite  at Centroid {1000 * fine}: worst |difference| / output range: "
+    print(f"pyfuzzylite  {args.check} points at the FLL's own Centroid {own_n}: "
+          f"{t_fl_own * 1e3:.3f} ms CPU per evaluation; worst |difference| / output range: "
           f"theta_e {worst['theta_e']:.2e}, phi {worst['phi']:.2e}")
+    print(f"pyfuzzylite  {args.check} points at Centroid {args.coarse}: {t_fl * 1e3:.3f} ms CPU per "
+          f"evaluation; worst |difference| / output range: theta_e {worst_coarse['theta_e']:.2e}, "
+          f"phi {worst_coarse['phi']:.2e}")
     print(f"scikit-fuzzy {n_sk} points: {t_sk * 1e3:.3f} ms CPU per evaluation")
-    print(f"ratio        pyfuzzylite / autopark {t_fl / per_mine:,.0f}x; scikit-fuzzy / autopark {t_sk / per_mine:,.0f}x")
+    print(f"ratio        pyfuzzylite (Centroid {args.coarse}) / autopark {t_fl / per_mine:,.0f}x; "
+          f"pyfuzzylite (Centroid {own_n}) / autopark {t_fl_own / per_mine:,.0f}x; "
+          f"scikit-fuzzy / autopark {t_sk / per_mine:,.0f}x")
     ok = all(w <= 1e-6 for w in worst.values())
     print("agreement    " + ("within 1e-6 of the output range" if ok else "NOT within 1e-6 of the output range"))
     raise SystemExit(0 if ok else 1)

@@ -37,8 +37,11 @@ def main() -> None:
     a.add_argument("--bin", help="the autopark binary; without it the rows are not compared")
     a.add_argument("--runs", type=int, default=2000)
     a.add_argument("--seed", type=int, default=1)
-    a.add_argument("--chunk-size", type=int, default=50)
+    a.add_argument("--chunk-size", type=int, default=None,
+                   help="runs per Ray task (default: the library's, about four tasks per CPU)")
     a.add_argument("--workers", default="1,2", help="worker counts to time, comma-separated")
+    a.add_argument("--plant", default=None,
+                   help="the car (`ideal` or `realistic`; default: the scenario's, the realistic car)")
     args = a.parse_args()
     scenario = ROOT / "scenarios" / "paper-lot.toml"
     sc = ap.Scenario.from_toml(scenario)
@@ -47,8 +50,10 @@ def main() -> None:
     if args.bin:
         with tempfile.TemporaryDirectory() as out:
             t0 = time.perf_counter()
+            plant = ["--plant", args.plant] if args.plant else []
             subprocess.run([args.bin, "batch", str(scenario), "--runs", str(args.runs), "--seed",
-                            str(args.seed), *CLI, "--out", out], check=True, capture_output=True)
+                            str(args.seed), *CLI, *plant, "--out", out], check=True,
+                           capture_output=True)
             t_cli = time.perf_counter() - t0
             with open(Path(out) / "batch.csv", newline="") as f:
                 cli_rows = list(csv.reader(f))
@@ -58,8 +63,8 @@ def main() -> None:
     for workers in [int(w) for w in args.workers.split(",")]:
         ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
         try:
-            r = ap.batch.run(sc, runs=args.runs, seed=args.seed, **ARGS, engine="ray",
-                             chunk_size=args.chunk_size)
+            r = ap.batch.run(sc, runs=args.runs, seed=args.seed, **ARGS, plant=args.plant,
+                             engine="ray", chunk_size=args.chunk_size)
         finally:
             ray.shutdown()
         times[workers] = r.wall_s

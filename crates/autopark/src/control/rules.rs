@@ -122,6 +122,15 @@ pub fn rule_texts(table1: &[[u8; 7]; 7], table2: &[[u8; 7]; 4]) -> (Vec<String>,
     (r1, r2)
 }
 
+/// The outputs' `Centroid N` in an exported FLL. This engine never samples these
+/// aggregates (triangles and ramps under min/max are piecewise linear, so the centroid is
+/// exact, `fuzzy::aggregate`), so N changes nothing here; it is what an engine that
+/// integrates by sampling, as fuzzylite does, needs to compute the same steering from
+/// the exported file: its error falls as 1/N^2, and at N = 10,000 it is within 3e-8 of
+/// the output range against 3e-6 at 1,000
+/// (`python/bench/fuzzy_vs_pyfuzzylite.py`, `docs/python.md`).
+pub const EXPORTED_RESOLUTION: usize = 10_000;
+
 /// The combined engine of both stages (the FLL layout, see [`super`]) for the
 /// given tables; the paper's unoptimised terms.
 pub fn combined_engine(
@@ -155,6 +164,7 @@ pub fn combined_engine(
         seven_terms(ANGLE_RANGE_DEG),
     );
     te.default = 0.0;
+    te.resolution = EXPORTED_RESOLUTION;
     te.description = "stage 1 output, deg".into();
     let mut phi = OutputVariable::new(
         "phi",
@@ -163,6 +173,7 @@ pub fn combined_engine(
         seven_terms(PHI_RANGE_DEG),
     );
     phi.default = 0.0;
+    phi.resolution = EXPORTED_RESOLUTION;
     phi.description = "front-wheel steering angle, deg, positive left".into();
     let outputs = vec![te, phi];
     let (t1, t2) = rule_texts(table1, table2);
