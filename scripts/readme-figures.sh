@@ -170,6 +170,16 @@ sed -e 's/^preset = "realistic"$/preset = "realistic"\nbias_m = 0.0\nbias_headin
 echo "  $ autopark batch paper-lot-real-car.toml with [plant] bias_m = 0, bias_heading_deg = 0 --runs 1000 ${real[*]}"
 "$bin" batch "$nobias" --runs 1000 "${real[@]}" --out "$out/real-no-bias" 2>/dev/null \
   | grep -E '^(parked|collisions)' | sed 's/^/  /'
+sensors="$here/scenarios/paper-lot-park-sensors.toml"
+echo "  $ autopark batch scenarios/paper-lot-park-sensors.toml --runs 1000 ${real[*]}"
+"$bin" batch "$sensors" --runs 1000 "${real[@]}" --out "$out/park-sensors" 2>/dev/null \
+  | grep -E '^(parked|collisions|guard)' | sed 's/^/  /'
+sensors_harsh="$out/paper-lot-park-sensors-harsh.toml"
+sed -e 's/^preset = "realistic"$/preset = "harsh"/' -e '/^slot_noise/d' \
+  -e "s|^file = \"../controllers/|file = \"$here/controllers/|" "$sensors" > "$sensors_harsh"
+echo "  $ autopark batch paper-lot-park-sensors.toml with [plant] preset = \"harsh\" (its sensor noise) --runs 1000 ${real[*]}"
+"$bin" batch "$sensors_harsh" --runs 1000 "${real[@]}" --out "$out/park-sensors-harsh" 2>/dev/null \
+  | grep -E '^(parked|collisions|guard)' | sed 's/^/  /'
 for c in "" "--controller $here/controllers/paper-unoptimised.fll"; do
   echo "  $ autopark batch scenarios/paper-lot-real-car.toml --runs 500 --seed 2 ${real[*]} ${c:+--controller paper-unoptimised.fll}"
   "$bin" batch "$lot" --runs 500 --seed 2 "${real[@]}" $c --out "$out/real-seed2" 2>/dev/null \

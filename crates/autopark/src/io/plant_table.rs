@@ -36,6 +36,12 @@ pub struct PlantFile {
     pub bias_heading_deg: Option<f64>,
     /// Bias correlation time, s.
     pub bias_time_s: Option<f64>,
+    /// Range of the car's own sensing of a space's pose relative to it, m; 0: none.
+    pub slot_range_m: Option<f64>,
+    /// Position noise of that sensing, m.
+    pub slot_noise_m: Option<f64>,
+    /// Heading noise of that sensing, deg.
+    pub slot_noise_heading_deg: Option<f64>,
 }
 
 impl PlantFile {
@@ -78,6 +84,13 @@ impl PlantFile {
         set(&mut p.bias_m, self.bias_m, id);
         set(&mut p.bias_heading_rad, self.bias_heading_deg, rad);
         set(&mut p.bias_time_s, self.bias_time_s, id);
+        set(&mut p.slot_range_m, self.slot_range_m, id);
+        set(&mut p.slot_noise_m, self.slot_noise_m, id);
+        set(
+            &mut p.slot_noise_heading_rad,
+            self.slot_noise_heading_deg,
+            rad,
+        );
         p.check()
             .map_err(|(field, v, rule)| (field.to_string(), format!("{v}"), rule.to_string()))?;
         Ok(p)

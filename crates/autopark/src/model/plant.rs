@@ -42,6 +42,20 @@ pub struct PlantParams {
     pub bias_heading_rad: f64,
     /// Correlation time of the biases, s.
     pub bias_time_s: f64,
+    /// Distance from the rear axle's centre to a space's centre within which the car's
+    /// own sensors (surround cameras, ultrasonic park sensors) see the space and measure
+    /// its pose relative to the car, m; 0: no such sensing. Why: the bias is the drift of
+    /// an absolute localisation, common to the whole lot map; a pose measured relative to
+    /// a mapped space does not share it, which is how parking systems place the car in a
+    /// space to centimetres (`sim::slot_localiser`).
+    #[serde(default)]
+    pub slot_range_m: f64,
+    /// Standard deviation of that relative measurement's position, per axis, m.
+    #[serde(default)]
+    pub slot_noise_m: f64,
+    /// Standard deviation of its heading, radians.
+    #[serde(default)]
+    pub slot_noise_heading_rad: f64,
 }
 
 /// The named presets, in the order the docs list them.
@@ -64,6 +78,9 @@ impl PlantParams {
             bias_m: 0.0,
             bias_heading_rad: 0.0,
             bias_time_s: 60.0,
+            slot_range_m: 0.0,
+            slot_noise_m: 0.0,
+            slot_noise_heading_rad: 0.0,
         }
     }
 
@@ -85,6 +102,11 @@ impl PlantParams {
             bias_m: 0.05,
             bias_heading_rad: 0.5f64.to_radians(),
             bias_time_s: 60.0,
+            // Off in the preset (the car has no such sensor); a scenario turns it
+            // on with `[plant] slot_range_m`, and these are its errors then.
+            slot_range_m: 0.0,
+            slot_noise_m: 0.02,
+            slot_noise_heading_rad: 0.5f64.to_radians(),
         }
     }
 
@@ -105,6 +127,9 @@ impl PlantParams {
             bias_m: 0.10,
             bias_heading_rad: 1f64.to_radians(),
             bias_time_s: 60.0,
+            slot_range_m: 0.0,
+            slot_noise_m: 0.04,
+            slot_noise_heading_rad: 1f64.to_radians(),
         }
     }
 
@@ -133,7 +158,7 @@ impl PlantParams {
                 return Err(("accel_mps2", a, "must be finite and > 0"));
             }
         }
-        let spans: [(&'static str, f64, f64, f64, &'static str); 11] = [
+        let spans: [(&'static str, f64, f64, f64, &'static str); 14] = [
             (
                 "steer_lag_s",
                 self.steer_lag_s,
@@ -204,6 +229,27 @@ impl PlantParams {
                 0.1,
                 1e4,
                 "must lie in [0.1, 10000] s",
+            ),
+            (
+                "slot_range_m",
+                self.slot_range_m,
+                0.0,
+                50.0,
+                "must lie in [0, 50] m",
+            ),
+            (
+                "slot_noise_m",
+                self.slot_noise_m,
+                0.0,
+                1.0,
+                "must lie in [0, 1] m",
+            ),
+            (
+                "slot_noise_heading_deg",
+                deg(self.slot_noise_heading_rad),
+                0.0,
+                10.0,
+                "must lie in [0, 10] deg",
             ),
         ];
         for (field, v, lo, hi, rule) in spans {

@@ -12,7 +12,9 @@
 use crate::control::plant::{Applied, Command, Measurement, Plant};
 use crate::model::angle::wrap_pi;
 use crate::model::plant::PlantParams;
+use crate::model::scenario::Scenario;
 use crate::model::vehicle::{Pose, Vehicle};
+use crate::sim::slot_localiser::{nearest_in_range, BiasEstimate};
 use rand::rngs::ChaCha8Rng;
 use rand::SeedableRng;
 use std::collections::VecDeque;
@@ -30,6 +32,19 @@ pub struct SimulatedCar {
     phi_rad: f64,
     v_mps: f64,
     bias: [f64; 3],
+    /// The mapped spaces the car can see (with `slot_range_m` > 0).
+    landmarks: Vec<Pose>,
+    /// The car's estimate of its bias from them.
+    estimate: BiasEstimate,
+}
+
+/// The pose of every space of a scenario, as the lot map holds it: what a car with park
+/// sensors can localise against.
+pub fn space_landmarks(sc: &Scenario) -> Vec<Pose> {
+    sc.spaces
+        .iter()
+        .map(|s| Pose::new(s.center.x, s.center.y, s.heading_rad))
+        .collect()
 }
 
 impl SimulatedCar {
@@ -43,7 +58,27 @@ impl SimulatedCar {
             phi_rad: 0.0,
             v_mps: 0.0,
             bias: [0.0; 3],
+            landmarks: Vec::new(),
+            estimate: BiasEstimate::zero(),
         }
+    }
+
+    /// The same car with the lot's map of spaces to localise against (used only when
+    /// `params.slot_range_m` > 0).
+    pub fn with_landmarks(mut self, landmarks: Vec<Pose>) -> Self {
+        self.landmarks = landmarks;
+        self
+    }
+
+    /// The bias the car believes it has (x m, y m, heading rad), zero without slot
+    /// sensing.
+    pub fn estimated_bias(&self) -> [f64; 3] {
+        self.estimate.mean
+    }
+
+    /// The bias it truly has.
+    pub fn true_bias(&self) -> [f64; 3] {
+        self.bias
     }
 
     /// An exact copy, noise generator included (its position in the stream), so that a
@@ -59,6 +94,8 @@ impl SimulatedCar {
             phi_rad: self.phi_rad,
             v_mps: self.v_mps,
             bias: self.bias,
+            landmarks: self.landmarks.clone(),
+            estimate: self.estimate,
         }
     }
 
@@ -96,6 +133,47 @@ impl SimulatedCar {
                 self.bias[k] = a * self.bias[k] + n;
             }
         }
+        if p.slot_range_m > 0.0 {
+            self.estimate
+                .predict(dt, p.bias_time_s, [p.bias_m, p.bias_m, p.bias_heading_rad]);
+        }
+    }
+
+    /// Takes the nearest space in range into the bias estimate: its pose relative to the
+    /// true car, measured with the slot sensor's noise, gives the car a pose `fix`
+    /// without the bias; `measured - fix` is the bias plus the two measurements' noise.
+    fn sense_slot(&mut self, truth: Pose, measured: Pose) {
+        let p = self.params;
+        let Some(l) = nearest_in_range(&self.landmarks, truth, p.slot_range_m) else {
+            return;
+        };
+        let r = l.to_local(&truth);
+        let seen = Pose::new(
+            r.x + self.gauss(p.slot_noise_m),
+            r.y + self.gauss(p.slot_noise_m),
+            r.theta + self.gauss(p.slot_noise_heading_rad),
+        );
+        let theta = wrap_pi(l.theta - seen.theta);
+        let (sn, cs) = theta.sin_cos();
+        let fix = Pose::new(
+            l.x - (cs * seen.x - sn * seen.y),
+            l.y - (sn * seen.x + cs * seen.y),
+            theta,
+        );
+        // The heading noise swings the fix's position by the distance times the angle.
+        let dist2 = seen.x * seen.x + seen.y * seen.y;
+        let r_pos = p.pose_noise_m.powi(2)
+            + p.slot_noise_m.powi(2)
+            + dist2 * p.slot_noise_heading_rad.powi(2);
+        let r_head = p.heading_noise_rad.powi(2) + p.slot_noise_heading_rad.powi(2);
+        self.estimate.update(
+            [
+                measured.x - fix.x,
+                measured.y - fix.y,
+                wrap_pi(measured.theta - fix.theta),
+            ],
+            [r_pos, r_pos, r_head],
+        );
     }
 }
 
@@ -121,12 +199,17 @@ impl Plant for SimulatedCar {
             self.gauss(self.params.pose_noise_m),
             self.gauss(self.params.heading_noise_rad),
         );
+        let mut measured = Pose::new(
+            pose.x + self.bias[0] + a,
+            pose.y + self.bias[1] + b,
+            wrap_pi(pose.theta + self.bias[2] + c),
+        );
+        if self.params.slot_range_m > 0.0 {
+            self.sense_slot(pose, measured);
+            measured = self.estimate.correct(measured);
+        }
         Measurement {
-            pose: Pose::new(
-                pose.x + self.bias[0] + a,
-                pose.y + self.bias[1] + b,
-                wrap_pi(pose.theta + self.bias[2] + c),
-            ),
+            pose: measured,
             phi_rad: self.phi_rad,
             v_mps: self.v_mps,
         }
@@ -277,5 +360,57 @@ mod tests {
             );
         }
         assert!(c.bias[0] != 0.0 && c.bias[0].abs() < 0.3, "{:?}", c.bias);
+    }
+
+    /// Standing 3 m from a mapped space for 40 s, the car learns its drifted bias from the
+    /// space to about a centimetre (and its measured pose with it); with the space out of
+    /// range it learns nothing and its measurement keeps the whole bias.
+    #[test]
+    fn a_car_with_park_sensors_learns_its_bias_from_a_space() {
+        let mut p = PlantParams::realistic();
+        p.slot_range_m = 5.0;
+        let v = Vehicle::camry();
+        let pose = Pose::new(0.0, 0.0, 0.3);
+        let stand = |c: &mut SimulatedCar| {
+            let mut last = pose;
+            for _ in 0..800 {
+                let cmd = Command {
+                    phi_rad: 0.0,
+                    v_mps: 0.0,
+                };
+                c.step(pose, cmd, 0.05, &v);
+                last = c.measure(pose).pose;
+            }
+            last
+        };
+        // Over 20 seeds: the estimate's error is a small part of the bias it removes,
+        // and each axis within three of the filter's own standard deviations, which are
+        // about a centimetre (the steady state of sqrt(Q R): a slow drift seen through
+        // 4 cm of noise per step).
+        let (mut err2, mut bias2) = (0.0, 0.0);
+        for seed in 0..20 {
+            let mut near =
+                SimulatedCar::new(p, seed).with_landmarks(vec![Pose::new(3.0, 0.5, 0.1)]);
+            let seen = stand(&mut near);
+            let (b, e) = (near.true_bias(), near.estimated_bias());
+            let sd = near.estimate.var.map(f64::sqrt);
+            for k in 0..3 {
+                assert!(
+                    (b[k] - e[k]).abs() < 3.0 * sd[k],
+                    "seed {seed} axis {k}: {b:?} vs {e:?}, sd {sd:?}"
+                );
+            }
+            assert!(sd[0] < 0.012 && sd[2] < 0.2f64.to_radians(), "{sd:?}");
+            // The measurement is then the truth to the white noise's size.
+            assert!(seen.position().distance(pose.position()) < 0.1, "{seen:?}");
+            err2 += (b[0] - e[0]).powi(2) + (b[1] - e[1]).powi(2);
+            bias2 += b[0].powi(2) + b[1].powi(2);
+        }
+        assert!(err2 < 0.1 * bias2, "error^2 {err2} against bias^2 {bias2}");
+
+        let mut far = SimulatedCar::new(p, 3).with_landmarks(vec![Pose::new(30.0, 0.0, 0.0)]);
+        stand(&mut far);
+        assert_eq!(far.estimated_bias(), [0.0; 3]);
+        assert!(far.true_bias()[0] != 0.0);
     }
 }

@@ -26,6 +26,7 @@ pub mod lot_gen;
 pub mod ring_garage;
 mod scenario_run;
 pub mod sensor_schedule;
+pub mod slot_localiser;
 pub mod start_plan;
 pub mod tpcap;
 pub mod tpcap_gen;

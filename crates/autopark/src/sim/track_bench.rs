@@ -219,7 +219,8 @@ fn drive(
     opts.set_plant(plant);
     opts.track.law = law;
     let track_opts: TrackOptions = opts.track;
-    let mut car = SimulatedCar::new(plant, p.seed);
+    let mut car =
+        SimulatedCar::new(plant, p.seed).with_landmarks(crate::sim::car::space_landmarks(&p.sc));
     let mut ctrl = controller.clone();
     track_path_near_obstacles(
         &mut ctrl,
