@@ -24,7 +24,7 @@ MAX_RUNS = 10_000_000
 
 #: ``batch.csv``'s columns, in its order.
 COLUMNS = ("seed", "outcome", "reason", "space", "replans", "gear_changes", "length_m",
-           "collisions", "guard_stops", "touching_motions", "final_error_m",
+           "collisions", "guard_stops", "touching_motions", "rest_caps", "final_error_m",
            "final_error_deg", "plan_ms")
 
 #: How ``batch.csv`` prints each float column (Rust's ``{:.N}``).

@@ -170,6 +170,7 @@ fn write_csv(path: &Path, rows: &[BatchRow]) -> Result<()> {
         "collisions",
         "guard_stops",
         "touching_motions",
+        "rest_caps",
         "final_error_m",
         "final_error_deg",
         "plan_ms",
@@ -190,6 +191,7 @@ fn write_csv(path: &Path, rows: &[BatchRow]) -> Result<()> {
             r.collisions.to_string(),
             r.guard_stops.to_string(),
             r.touching_motions.to_string(),
+            r.rest_caps.to_string(),
             format!("{:.4}", r.final_error_m),
             format!("{:.3}", r.final_error_deg),
             format!("{:.1}", r.plan_ms),
@@ -222,6 +224,10 @@ fn print_summary(s: &BatchSummary, requested: usize, out: &Path) {
     println!(
         "guard stops  {} in {} runs (motions that touched: {})",
         s.guard_stops, s.runs_with_guard_stops, s.touching_motions
+    );
+    println!(
+        "rest caps    {} (stops or steering at standstill cut at 20 s)",
+        s.rest_caps
     );
     let p = |name: &str, q: &autopark::sim::batch::Percentiles, unit: &str| {
         println!(

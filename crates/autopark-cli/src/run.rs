@@ -133,6 +133,7 @@ pub fn print_outcome(r: &RunRecord) {
         "guard stops {} (motions that touched: {})",
         r.guard_stops, r.touching_motions
     );
+    println!("rest caps   {} (cut at 20 s)", r.rest_caps);
     println!(
         "final error {:.3} m, {:.2} deg",
         r.final_error_m, r.final_error_deg

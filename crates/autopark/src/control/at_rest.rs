@@ -34,7 +34,9 @@ const STEER_AT_REST_TOL_RAD: f64 = 0.01;
 /// Commands `cmd` (speed zero) until the car stands still and, with `turn`, its measured
 /// wheel angle is within [`STEER_AT_REST_TOL_RAD`] of the command's (within the lock);
 /// each step is recorded. Nothing is recorded for a car already there (the ideal car,
-/// which stops at once, always is when only stopping).
+/// which stops at once, always is when only stopping). Returns whether the
+/// [`MAX_REST_STEPS_S`] cap cut it short, the car then driving on neither still nor
+/// steered: the caller counts it (`SegmentRun::rest_caps`).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn rest(
     vehicle: &Vehicle,
@@ -46,13 +48,13 @@ pub(super) fn rest(
     turn: bool,
     dt: f64,
     plant: &mut dyn Plant,
-) {
+) -> bool {
     let max = (MAX_REST_STEPS_S / dt).ceil() as usize;
     let target = cmd.phi_rad.clamp(-vehicle.phi_max_rad, vehicle.phi_max_rad);
     for _ in 0..max {
         let turning = turn && (plant.measure(*pose).phi_rad - target).abs() > STEER_AT_REST_TOL_RAD;
         if plant.at_rest() && !turning {
-            return;
+            return false;
         }
         let a = plant.step(*pose, cmd, dt, vehicle);
         steps.push(StepRecord {
@@ -68,5 +70,76 @@ pub(super) fn rest(
         });
         *pose = a.pose;
         *t += dt;
+    }
+    let turning = turn && (plant.measure(*pose).phi_rad - target).abs() > STEER_AT_REST_TOL_RAD;
+    !plant.at_rest() || turning
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::plant::{Applied, Ideal, Measurement};
+
+    /// A car that never settles: always rolling at 0.1 m/s, wherever it is.
+    struct Restless;
+
+    impl Plant for Restless {
+        fn measure(&mut self, pose: Pose) -> Measurement {
+            Measurement {
+                pose,
+                phi_rad: 0.0,
+                v_mps: 0.1,
+            }
+        }
+        fn step(&mut self, pose: Pose, _: Command, _: f64, _: &Vehicle) -> Applied {
+            Applied {
+                pose,
+                phi_rad: 0.0,
+                v_mps: 0.1,
+            }
+        }
+        fn at_rest(&self) -> bool {
+            false
+        }
+    }
+
+    /// The cap cuts a rest at 20 s (400 steps of 0.05 s) and says so; a car that stops
+    /// at once is not cut.
+    #[test]
+    fn a_car_that_never_settles_is_cut_at_20_s_and_says_so() {
+        let v = Vehicle::camry();
+        let cmd = Command {
+            phi_rad: 0.0,
+            v_mps: 0.0,
+        };
+        let (mut pose, mut t, mut steps) = (Pose::new(0.0, 0.0, 0.0), 0.0, Vec::new());
+        let capped = rest(
+            &v,
+            Gear::Forward,
+            &mut pose,
+            &mut t,
+            &mut steps,
+            cmd,
+            false,
+            0.05,
+            &mut Restless,
+        );
+        assert!(capped);
+        assert_eq!(steps.len(), 400);
+        assert!((t - 20.0).abs() < 1e-9, "{t}");
+        let (mut t, mut steps) = (0.0, Vec::new());
+        let mut ideal = Ideal::default();
+        let capped = rest(
+            &v,
+            Gear::Forward,
+            &mut pose,
+            &mut t,
+            &mut steps,
+            cmd,
+            true,
+            0.05,
+            &mut ideal,
+        );
+        assert!(!capped);
     }
 }

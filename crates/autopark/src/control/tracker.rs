@@ -168,6 +168,10 @@ pub struct SegmentRun {
     pub max_deviation_m: f64,
     /// True for a correction manoeuvre (not part of the reference path).
     pub correction: bool,
+    /// Times a stop or a steering change at standstill was cut by the 20 s cap
+    /// (`at_rest::rest`): a safety net, counted, not hidden.
+    #[serde(default)]
+    pub rest_caps: usize,
 }
 
 /// The outcome of tracking a whole path.
@@ -196,6 +200,11 @@ impl TrackRun {
     /// Every step record of every segment, in time order.
     pub fn steps(&self) -> impl Iterator<Item = &StepRecord> {
         self.segments.iter().flat_map(|s| s.steps.iter())
+    }
+
+    /// Rests cut by the cap over every segment.
+    pub fn rest_caps(&self) -> usize {
+        self.segments.iter().map(|s| s.rest_caps).sum()
     }
 }
 
@@ -418,7 +427,7 @@ fn pursue_segment(
         phi_rad: phi_cmd,
         v_mps: 0.0,
     };
-    rest(
+    let capped = rest(
         vehicle,
         gear,
         pose,
@@ -432,7 +441,9 @@ fn pursue_segment(
     let st = ctrl.steer(*pose, end, gear)?;
     steps.push(record(*pose, *t, 0.0, 0.0, &st));
     let seen = plant.measure(*pose).pose;
-    Ok(stopped(gear, steps, *pose, seen, end, tol, max_dev))
+    let mut run = stopped(gear, steps, *pose, seen, end, tol, max_dev);
+    run.rest_caps = usize::from(capped);
+    Ok(run)
 }
 
 /// A gear run stopped at the true pose `pose`, measured at `seen`: how far from its end
@@ -459,6 +470,7 @@ fn stopped(
         final_heading_error_rad: h,
         max_deviation_m: max_dev,
         correction: false,
+        rest_caps: 0,
     }
 }
 
@@ -516,6 +528,7 @@ fn follow_segment(
     let mut next_stop = 0usize;
     let mut j = 0usize;
     let mut steps = Vec::new();
+    let mut caps = 0usize;
     let mut max_dev: f64 = 0.0;
     let mut phi_cmd = 0.0;
     let max_steps = opts
@@ -543,12 +556,16 @@ fn follow_segment(
                     phi_rad: phi_cmd,
                     v_mps: 0.0,
                 };
-                rest(vehicle, gear, pose, t, &mut steps, hold, false, dt, plant);
+                caps += usize::from(rest(
+                    vehicle, gear, pose, t, &mut steps, hold, false, dt, plant,
+                ));
                 let turn = Command {
                     phi_rad: st.phi_rad,
                     v_mps: 0.0,
                 };
-                rest(vehicle, gear, pose, t, &mut steps, turn, true, dt, plant);
+                caps += usize::from(rest(
+                    vehicle, gear, pose, t, &mut steps, turn, true, dt, plant,
+                ));
                 gain.pause();
                 phi_cmd = st.phi_rad;
                 continue;
@@ -626,7 +643,9 @@ fn follow_segment(
         phi_rad: phi_cmd,
         v_mps: 0.0,
     };
-    rest(vehicle, gear, pose, t, &mut steps, hold, false, dt, plant);
+    caps += usize::from(rest(
+        vehicle, gear, pose, t, &mut steps, hold, false, dt, plant,
+    ));
     gain.pause();
     steps.push(StepRecord {
         t: *t,
@@ -640,7 +659,9 @@ fn follow_segment(
         theta_e_rad: 0.0,
     });
     let seen = plant.measure(*pose).pose;
-    Ok(stopped(gear, steps, *pose, seen, end, tol, max_dev))
+    let mut run = stopped(gear, steps, *pose, seen, end, tol, max_dev);
+    run.rest_caps = caps;
+    Ok(run)
 }
 
 #[cfg(test)]

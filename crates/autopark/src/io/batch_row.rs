@@ -26,6 +26,9 @@ pub struct BatchRow {
     pub guard_stops: usize,
     /// Steps whose motion touched.
     pub touching_motions: usize,
+    /// Rests at standstill cut by the tracker's cap.
+    #[serde(default)]
+    pub rest_caps: usize,
     /// Final distance from the goal, m (NaN when the run never finished a drive).
     pub final_error_m: f64,
     /// Final heading error, degrees.
@@ -48,6 +51,7 @@ impl BatchRow {
             collisions: r.collisions,
             guard_stops: r.guard_stops,
             touching_motions: r.touching_motions,
+            rest_caps: r.rest_caps,
             final_error_m: r.final_error_m,
             final_error_deg: r.final_error_deg,
             plan_ms: r.plans.iter().fold(0.0, |a, p| a + p.plan_ms),

@@ -176,6 +176,10 @@ pub struct RunRecord {
     pub guard_stops: usize,
     /// Steps whose motion to the next step touched an obstacle (swept, not only sampled).
     pub touching_motions: usize,
+    /// Times the car's stop or steering at standstill was cut short by the tracker's 20 s
+    /// cap and it drove on (a safety net against a car that never settles: counted).
+    #[serde(default)]
+    pub rest_caps: usize,
     /// Final distance from the goal, m.
     pub final_error_m: f64,
     /// Final heading error, degrees.

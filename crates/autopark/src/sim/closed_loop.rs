@@ -180,6 +180,8 @@ pub(super) struct ClosedLoop<'a> {
     collisions: usize,
     guard_stops: usize,
     touching_motions: usize,
+    /// Rests at standstill cut by the tracker's cap, over the drives as driven.
+    rest_caps: usize,
     outcome: Outcome,
     pub(super) reason: String,
     pub(super) target: Option<String>,
@@ -224,6 +226,7 @@ impl<'a> ClosedLoop<'a> {
             collisions: 0,
             guard_stops: 0,
             touching_motions: 0,
+            rest_caps: 0,
             outcome: Outcome::Failed,
             reason: String::new(),
             target: None,
@@ -273,6 +276,7 @@ impl<'a> ClosedLoop<'a> {
                 }
                 Replay::TimedOut => return,
                 Replay::Completed(last_t) => {
+                    self.rest_caps += track.rest_caps();
                     if !self.end_drive(&plan, &track, last_t) {
                         return;
                     }
@@ -424,7 +428,11 @@ impl<'a> ClosedLoop<'a> {
                 self.t = abs_t;
                 self.pose = st.pose;
                 let rolled = match again {
-                    Ok(again) => self.roll_out(&w, &again, i, start_t, index),
+                    Ok(again) => {
+                        // The drive as driven up to the stop: its rests are counted.
+                        self.rest_caps += again.rest_caps();
+                        self.roll_out(&w, &again, i, start_t, index)
+                    }
                     Err(_) => false,
                 };
                 if !rolled {
@@ -605,6 +613,7 @@ impl<'a> ClosedLoop<'a> {
             collisions: self.collisions,
             guard_stops: self.guard_stops,
             touching_motions: self.touching_motions,
+            rest_caps: self.rest_caps,
             final_error_m: self.final_err.0,
             final_error_deg: self.final_err.1,
             events: self.events,

@@ -457,6 +457,7 @@ pub fn solve(
         collisions: contacts,
         guard_stops: 0,
         touching_motions: 0,
+        rest_caps: track.rest_caps(),
         final_error_m: err_m,
         final_error_deg: err_deg,
         events: vec![EventRecord {

@@ -99,6 +99,9 @@ pub struct BatchSummary {
     pub runs_with_guard_stops: usize,
     /// Steps whose motion touched, summed over every run.
     pub touching_motions: usize,
+    /// Rests at standstill cut by the tracker's 20 s cap, summed over every run.
+    #[serde(default)]
+    pub rest_caps: usize,
     /// Outcomes that are not `parked`, by reason class ([`reason_class`]).
     pub failure_reasons: BTreeMap<String, usize>,
     /// Distance driven by the parked runs, m.
@@ -183,6 +186,7 @@ pub fn summarise(rows: &[BatchRow], wall_s: f64, cache_builds: usize) -> BatchSu
         guard_stops: rows.iter().map(|r| r.guard_stops).sum(),
         runs_with_guard_stops: rows.iter().filter(|r| r.guard_stops > 0).count(),
         touching_motions: rows.iter().map(|r| r.touching_motions).sum(),
+        rest_caps: rows.iter().map(|r| r.rest_caps).sum(),
         failure_reasons,
         length_m: Percentiles::of(&f(&|r| r.length_m, true)),
         gear_changes: Percentiles::of(&f(&|r| r.gear_changes as f64, true)),
