@@ -75,6 +75,45 @@ pub(super) fn rest(
     !plant.at_rest() || turning
 }
 
+/// A stop on the path: the car stops holding the wheel angle `phi_rad[0]`, then steers at
+/// standstill to `phi_rad[1]`; returns how many of the two rests the cap cut.
+pub(super) fn stop_and_steer(
+    pose: &mut Pose,
+    t: &mut f64,
+    steps: &mut Vec<StepRecord>,
+    phi_rad: [f64; 2],
+    (vehicle, gear, dt): (&Vehicle, Gear, f64),
+    plant: &mut dyn Plant,
+) -> usize {
+    let cmd = |phi_rad| Command {
+        phi_rad,
+        v_mps: 0.0,
+    };
+    let held = rest(
+        vehicle,
+        gear,
+        pose,
+        t,
+        steps,
+        cmd(phi_rad[0]),
+        false,
+        dt,
+        plant,
+    );
+    let turned = rest(
+        vehicle,
+        gear,
+        pose,
+        t,
+        steps,
+        cmd(phi_rad[1]),
+        true,
+        dt,
+        plant,
+    );
+    usize::from(held) + usize::from(turned)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -10,6 +10,7 @@ pub mod rules;
 pub mod speed_profile;
 pub mod steering_law;
 pub mod step_record;
+pub mod track_run;
 pub mod tracker;
 pub mod tuning;
 pub mod two_stage;
@@ -23,7 +24,8 @@ pub use rules::{
     DISTANCE_RANGE_M, DISTANCE_TERMS, PHI_RANGE_DEG, TABLE1, TABLE2,
 };
 pub use steering_law::{SteeringLaw, BENCH_LAWS};
-pub use tracker::{track_path, track_path_near_obstacles, SegmentRun, TrackOptions, TrackRun};
+pub use track_run::{SegmentRun, TrackRun};
+pub use tracker::{track_path, track_path_near_obstacles, TrackOptions};
 pub use two_stage::{
     control_inputs, ControlInputs, ControllerError, StageOutputs, Steering, TwoStageController,
 };

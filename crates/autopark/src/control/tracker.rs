@@ -42,12 +42,13 @@
 //! arcs family, which are shorter than the distance the closed loop needs to settle, so
 //! the simulator drives with feed-forward.
 
-use super::at_rest::{measured_at_rest, rest};
+use super::at_rest::{measured_at_rest, rest, stop_and_steer};
 use super::curvature_gain::CurvatureGain;
 use super::goal_seek::{DriveOptions, StepRecord, Tolerance};
 use super::plant::{ActuatorModel, Command, Plant};
 use super::speed_profile::{braking_speed, SpeedProfile};
 use super::steering_law::{self, LawInput, SteeringLaw};
+use super::track_run::{SegmentRun, TrackRun};
 use super::two_stage::{ControllerError, Steering, TwoStageController};
 use crate::model::angle::{heading_error, wrap_pi};
 use crate::model::path::{Gear, Path, Segment};
@@ -148,63 +149,6 @@ impl TrackOptions {
             adapt_gain: true,
             ..TrackOptions::default()
         }
-    }
-}
-
-/// The outcome of tracking one segment.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct SegmentRun {
-    /// Gear of the segment.
-    pub gear: Gear,
-    /// Control steps, then a final record with `v = 0`.
-    pub steps: Vec<StepRecord>,
-    /// Whether the stop was within the segment's tolerance.
-    pub reached: bool,
-    /// Distance from the segment's end at the stop, metres.
-    pub final_distance_m: f64,
-    /// Heading error from the segment's end heading at the stop, radians.
-    pub final_heading_error_rad: f64,
-    /// Largest distance of the rear axle from the reference polyline, metres.
-    pub max_deviation_m: f64,
-    /// True for a correction manoeuvre (not part of the reference path).
-    pub correction: bool,
-    /// Times a stop or a steering change at standstill was cut by the 20 s cap
-    /// (`at_rest::rest`): a safety net, counted, not hidden.
-    #[serde(default)]
-    pub rest_caps: usize,
-}
-
-/// The outcome of tracking a whole path.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct TrackRun {
-    /// One entry per segment driven (stops early after a segment that failed).
-    pub segments: Vec<SegmentRun>,
-    /// Whether the final stop is within the final tolerance as the car measures it (what
-    /// it decides on).
-    pub reached: bool,
-    /// Whether it truly is (judged on the true pose).
-    pub reached_true: bool,
-    /// Pose at the final stop.
-    pub final_pose: Pose,
-    /// Distance from the path's end at the final stop, metres.
-    pub final_distance_m: f64,
-    /// Heading error from the path's end heading at the final stop, radians.
-    pub final_heading_error_rad: f64,
-    /// Largest deviation from the reference over the path's own segments, metres.
-    pub max_deviation_m: f64,
-    /// Number of correction manoeuvres driven (each is two segments).
-    pub corrections: usize,
-}
-
-impl TrackRun {
-    /// Every step record of every segment, in time order.
-    pub fn steps(&self) -> impl Iterator<Item = &StepRecord> {
-        self.segments.iter().flat_map(|s| s.steps.iter())
-    }
-
-    /// Rests cut by the cap over every segment.
-    pub fn rest_caps(&self) -> usize {
-        self.segments.iter().map(|s| s.rest_caps).sum()
     }
 }
 
@@ -552,20 +496,8 @@ fn follow_segment(
         if let Some(st) = stop {
             if st.s - s_car <= coast + 0.5 * m.v_mps.abs() * dt {
                 next_stop += 1;
-                let hold = Command {
-                    phi_rad: phi_cmd,
-                    v_mps: 0.0,
-                };
-                caps += usize::from(rest(
-                    vehicle, gear, pose, t, &mut steps, hold, false, dt, plant,
-                ));
-                let turn = Command {
-                    phi_rad: st.phi_rad,
-                    v_mps: 0.0,
-                };
-                caps += usize::from(rest(
-                    vehicle, gear, pose, t, &mut steps, turn, true, dt, plant,
-                ));
+                let at = [phi_cmd, st.phi_rad];
+                caps += stop_and_steer(pose, t, &mut steps, at, (vehicle, gear, dt), plant);
                 gain.pause();
                 phi_cmd = st.phi_rad;
                 continue;
