@@ -142,43 +142,36 @@ mod tests {
         }
     }
 
-    /// The cap cuts a rest at 20 s (400 steps of 0.05 s) and says so; a car that stops
-    /// at once is not cut.
-    #[test]
-    fn a_car_that_never_settles_is_cut_at_20_s_and_says_so() {
-        let v = Vehicle::camry();
+    /// A rest of a car at the origin told to stand still: (cut by the cap, steps, time).
+    fn rest_of(plant: &mut dyn Plant, turn: bool) -> (bool, usize, f64) {
         let cmd = Command {
             phi_rad: 0.0,
             v_mps: 0.0,
         };
         let (mut pose, mut t, mut steps) = (Pose::new(0.0, 0.0, 0.0), 0.0, Vec::new());
-        let capped = rest(
+        let v = Vehicle::camry();
+        let cut = rest(
             &v,
             Gear::Forward,
             &mut pose,
             &mut t,
             &mut steps,
             cmd,
-            false,
+            turn,
             0.05,
-            &mut Restless,
+            plant,
         );
-        assert!(capped);
-        assert_eq!(steps.len(), 400);
+        (cut, steps.len(), t)
+    }
+
+    /// The cap cuts a rest at 20 s (400 steps of 0.05 s) and says so; a car that stops
+    /// at once is not cut.
+    #[test]
+    fn a_car_that_never_settles_is_cut_at_20_s_and_says_so() {
+        let (cut, steps, t) = rest_of(&mut Restless, false);
+        assert!(cut);
+        assert_eq!(steps, 400);
         assert!((t - 20.0).abs() < 1e-9, "{t}");
-        let (mut t, mut steps) = (0.0, Vec::new());
-        let mut ideal = Ideal::default();
-        let capped = rest(
-            &v,
-            Gear::Forward,
-            &mut pose,
-            &mut t,
-            &mut steps,
-            cmd,
-            true,
-            0.05,
-            &mut ideal,
-        );
-        assert!(!capped);
+        assert_eq!(rest_of(&mut Ideal::default(), true), (false, 0, 0.0));
     }
 }
