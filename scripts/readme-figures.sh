@@ -227,6 +227,13 @@ if [ -n "${TPCAP_ALL:-}" ]; then
 fi
 
 echo
+echo "Garage sizes (time and memory want an otherwise idle machine):"
+echo "  $ SIZES=\"10 100 1000\" scripts/garage-scale.sh"
+SIZES="10 100 1000" "$here/scripts/garage-scale.sh" "$bin" | sed 's/^/  /'
+echo "  $ LAYOUT=ring SIZES=\"10 100 1000\" scripts/garage-scale.sh"
+LAYOUT=ring SIZES="10 100 1000" "$here/scripts/garage-scale.sh" "$bin" | sed 's/^/  /'
+
+echo
 echo "Reliability:"
 echo "  $ autopark batch scenarios/paper-lot.toml --runs 10000 --random-start --random-occupancy 0.5 --events-rate 0.3 --plant ideal"
 "$bin" batch "$here/scenarios/paper-lot.toml" --runs 10000 --random-start --random-occupancy 0.5 \

@@ -31,12 +31,7 @@ pub struct AisleFile {
 }
 
 fn bad(file: &str, field: String, value: String, rule: &str) -> ScenarioError {
-    ScenarioError::Invalid {
-        file: file.to_string(),
-        field,
-        value,
-        rule: rule.to_string(),
-    }
+    ScenarioError::invalid(file, field, value, rule)
 }
 
 /// Checks the tables: at most [`MAX_AISLES`], unique non-empty ids, finite ends at

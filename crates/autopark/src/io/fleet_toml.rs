@@ -35,12 +35,7 @@ pub struct CarFile {
 }
 
 fn bad(file: &str, field: String, value: String, rule: &str) -> ScenarioError {
-    ScenarioError::Invalid {
-        file: file.to_string(),
-        field,
-        value,
-        rule: rule.to_string(),
-    }
+    ScenarioError::invalid(file, field, value, rule)
 }
 
 fn time(file: &str, field: String, v: Option<f64>) -> Result<f64, ScenarioError> {

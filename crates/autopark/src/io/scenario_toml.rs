@@ -277,12 +277,7 @@ struct Check<'f> {
 
 impl Check<'_> {
     fn bad(&self, field: String, value: String, rule: &str) -> ScenarioError {
-        ScenarioError::Invalid {
-            file: self.file.to_string(),
-            field,
-            value,
-            rule: rule.to_string(),
-        }
+        ScenarioError::invalid(self.file, field, value, rule)
     }
 
     fn finite_pos(&self, field: &str, v: f64) -> Result<(), ScenarioError> {

@@ -37,6 +37,19 @@ pub enum ScenarioError {
     },
 }
 
+impl ScenarioError {
+    /// The [`ScenarioError::Invalid`] of `file`: the readers' one way to name a field, its
+    /// value and the rule.
+    pub fn invalid(file: &str, field: String, value: String, rule: &str) -> Self {
+        ScenarioError::Invalid {
+            file: file.to_string(),
+            field,
+            value,
+            rule: rule.to_string(),
+        }
+    }
+}
+
 /// What happens during a run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum EventKind {
