@@ -124,5 +124,13 @@ mod tests {
         let f: PlantFile = toml::from_str("steer_rate_deg_s = -3.0").unwrap();
         assert_eq!(f.resolve().unwrap_err().0, "steer_rate_deg_s");
         assert!(toml::from_str::<PlantFile>("colour = 1").is_err());
+        let f: PlantFile = toml::from_str("slot_range_m = -1.0").unwrap();
+        let (field, value, rule) = f.resolve().unwrap_err();
+        assert_eq!((field.as_str(), value.as_str()), ("slot_range_m", "-1"));
+        assert!(rule.contains("[0, 50]"), "{rule}");
+        let f: PlantFile = toml::from_str("slot_noise_heading_deg = 45.0").unwrap();
+        assert_eq!(f.resolve().unwrap_err().0, "slot_noise_heading_deg");
+        let f: PlantFile = toml::from_str("slot_range_m = 5.0").unwrap();
+        assert_eq!(f.resolve().unwrap().slot_range_m, 5.0);
     }
 }
