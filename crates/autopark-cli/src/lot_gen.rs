@@ -33,6 +33,11 @@ pub struct Args {
     /// Seed of the occupancy draw.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Set the garage up for the realistic car, as `paper-lot-park-sensors.toml` is:
+    /// curvature reserve 0.2, 0.2 m from parked cars, park sensors within 5 m
+    /// (`sim::lot_gen::for_real_car`; without it the file plans as the ideal car drives).
+    #[arg(long)]
+    real_car: bool,
 }
 
 fn parse_kind(s: &str) -> Result<SpaceKind, String> {
@@ -57,7 +62,10 @@ pub fn run(a: Args) -> Result<()> {
         occupancy: a.occupancy,
         seed: a.seed,
     };
-    let file = garage(&spec).context("argument")?;
+    let mut file = garage(&spec).context("argument")?;
+    if a.real_car {
+        autopark::sim::lot_gen::for_real_car(&mut file);
+    }
     let free = file.spaces.iter().filter(|s| !s.occupied).count();
     let text =
         autopark::io::scenario_toml::to_text(&file).context("writing the scenario as TOML")?;

@@ -11,7 +11,7 @@ use autopark::model::path::Gear;
 use autopark::model::plant::PlantParams;
 use autopark::model::scenario::Scenario;
 use autopark::model::space::SpaceKind;
-use autopark::sim::lot_gen::{garage, GarageSpec};
+use autopark::sim::lot_gen::{for_real_car, garage, GarageSpec};
 use autopark::sim::{simulate, SimOptions};
 use std::collections::BTreeSet;
 
@@ -150,6 +150,36 @@ fn a_car_parks_across_a_junction_without_the_guard() {
         "{:?}",
         first.route
     );
+}
+
+/// A 1,000-space ring garage (ten rows of 100 bays, five parking aisles) set up for the
+/// realistic car parks it with the guard off in one plan, without contact; the same
+/// garage as generated for the ideal car touches a parked car on the realistic one.
+#[test]
+fn a_ring_garage_set_up_for_the_real_car_parks_it_without_the_guard() {
+    let spec = GarageSpec {
+        rows: 10,
+        spaces_per_row: 100,
+        kind: SpaceKind::Perpendicular,
+        ..GarageSpec::default()
+    };
+    let parse = |real: bool| {
+        let mut file = garage(&spec).expect("spec");
+        if real {
+            for_real_car(&mut file);
+        }
+        let text = scenario_toml::to_text(&file).expect("toml");
+        scenario_toml::parse(&text, "ring1000.toml").expect("generated garage parses")
+    };
+    let sc = parse(true);
+    assert_eq!(sc.spaces.len(), 1000);
+    assert!(sc.plant.slot_range_m > 0.0);
+    let r = run(&sc, sc.plant);
+    assert_eq!(r.outcome, Outcome::Parked, "{}", r.reason);
+    assert_eq!((r.collisions, r.touching_motions, r.replans), (0, 0, 0));
+    let plain = parse(false);
+    let r = run(&plain, PlantParams::realistic());
+    assert!(r.collisions > 0, "{:?} {}", r.outcome, r.reason);
 }
 
 #[test]

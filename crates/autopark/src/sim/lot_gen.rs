@@ -19,6 +19,20 @@ use rand::{RngExt, SeedableRng};
 /// starts 4 m into it.
 const END_ROOM_M: f64 = 8.0;
 
+/// Sets a generated garage up for the realistic car, as `paper-lot-park-sensors.toml` is
+/// paper-lot: the planner leaves 20 % of the largest curvature to the controller (the
+/// true steering is weaker than the planner's model), keeps 0.2 m from parked cars (the
+/// car's tracking error at its p95 is about 0.08 m), and the car has park sensors within
+/// 5 m (its localisation bias, which no controller can see, is estimated from the
+/// spaces). Without these the realistic car re-plans where a drive ends outside the
+/// tolerance and, with the guard off, touches in the bays of a ring garage.
+pub fn for_real_car(file: &mut ScenarioFile) {
+    file.planner.curvature_reserve = 0.2;
+    file.margins.parked_car_m = 0.2;
+    file.plant.preset = Some("realistic".into());
+    file.plant.slot_range_m = Some(5.0);
+}
+
 /// The garage as a scenario file (checked like any other when parsed).
 pub fn garage(spec: &GarageSpec) -> Result<ScenarioFile, GarageError> {
     spec.check()?;
