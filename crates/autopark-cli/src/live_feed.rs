@@ -4,7 +4,8 @@
 
 use crate::live_link::{lock, Counters, Link};
 use crate::live_topics::Topics;
-use autopark::io::run_record::PlanRecord;
+use crate::live_view::{CarPose, LiveView, Progress};
+use autopark::io::run_record::{EventRecord, MarkingRecord, PlanRecord};
 use autopark::model::lot_state::SpaceState;
 use autopark::model::vehicle::Pose;
 use autopark::sim::{LiveFeed, Tick};
@@ -29,19 +30,6 @@ pub struct FeedOptions {
     pub link_timeout: Duration,
 }
 
-/// What the live page and the status need of the run so far.
-#[derive(Debug, Clone, Default)]
-pub struct Progress {
-    /// Simulated time, s.
-    pub t_s: f64,
-    /// The car's pose.
-    pub pose: Option<Pose>,
-    /// The plans so far (target space and poses).
-    pub plans: Vec<serde_json::Value>,
-    /// Waiting for the link now.
-    pub waiting_for_link: bool,
-}
-
 /// The feed of one run.
 pub struct MqttFeed<'a> {
     link: &'a Link,
@@ -50,28 +38,31 @@ pub struct MqttFeed<'a> {
     /// Wall instant and simulated time of the clock's anchor.
     anchor: (Instant, f64),
     next_pose_s: f64,
+    next_trail_s: f64,
     /// Arrival of the last change taken, by space (at most one per space).
     arrived: std::collections::BTreeMap<String, Instant>,
     /// Arrival to publication of each re-plan a sensor's change caused, ms.
     pub replan_latency_ms: Vec<f64>,
-    /// What the run has done so far.
-    pub progress: std::sync::Arc<std::sync::Mutex<Progress>>,
+    /// What the run has done so far, for the live page.
+    view: LiveView,
     last_status: Instant,
     last_counters: Counters,
 }
 
 impl<'a> MqttFeed<'a> {
-    /// A feed on `link` whose clock starts now at simulated 0.
-    pub fn new(link: &'a Link, topics: &'a Topics, opts: FeedOptions) -> Self {
+    /// A feed on `link` whose clock starts now at simulated 0, telling `view` what the
+    /// run does.
+    pub fn new(link: &'a Link, topics: &'a Topics, opts: FeedOptions, view: LiveView) -> Self {
         MqttFeed {
             link,
             topics,
             opts,
             anchor: (Instant::now(), 0.0),
             next_pose_s: 0.0,
+            next_trail_s: 0.0,
             arrived: Default::default(),
             replan_latency_ms: Vec::new(),
-            progress: Default::default(),
+            view,
             last_status: Instant::now(),
             last_counters: Counters::default(),
         }
@@ -86,15 +77,13 @@ impl<'a> MqttFeed<'a> {
         }
         self.last_counters = counters.faults();
         self.last_status = Instant::now();
-        self.link.publish(
-            &self.topics.car("status"),
-            body.to_string().into_bytes(),
-            true,
-        );
+        let payload = body.to_string().into_bytes();
+        self.progress().status = body;
+        self.link.publish(&self.topics.car("status"), payload, true);
     }
 
     fn progress(&self) -> std::sync::MutexGuard<'_, Progress> {
-        self.progress.lock().unwrap_or_else(|p| p.into_inner())
+        self.view.progress()
     }
 
     /// Waits until simulated `t_s` is due, or a change or a link loss arrives first.
@@ -170,9 +159,19 @@ impl LiveFeed for MqttFeed<'_> {
             self.next_pose_s = (t_s / POSE_PERIOD_S).floor() * POSE_PERIOD_S + POSE_PERIOD_S;
         }
         {
-            let mut p = self.progress();
+            let mut p = self.view.progress();
             p.t_s = t_s;
-            p.pose = Some(pose);
+            p.pose = Some(CarPose {
+                t: t_s,
+                x: pose.x,
+                y: pose.y,
+                theta: pose.theta,
+                v: v_mps,
+            });
+            if t_s + 1e-9 >= self.next_trail_s {
+                p.push_trail(pose.x, pose.y);
+                self.next_trail_s = (t_s / POSE_PERIOD_S).floor() * POSE_PERIOD_S + POSE_PERIOD_S;
+            }
         }
         if now.duration_since(self.last_status) > Duration::from_secs(1) && link_up {
             let counters = lock(self.link.shared()).counters.faults();
@@ -231,5 +230,11 @@ impl LiveFeed for MqttFeed<'_> {
         self.anchor = (Instant::now(), resume);
         self.next_pose_s = resume;
         Some(resume)
+    }
+
+    fn recorded(&mut self, markings: &[MarkingRecord], events: &[EventRecord]) {
+        if !markings.is_empty() || !events.is_empty() {
+            self.progress().recorded(markings, events);
+        }
     }
 }

@@ -16,11 +16,24 @@ use serde_json::json;
 
 const TEMPLATE: &str = include_str!("assets/report.html");
 
-/// Renders the report page for a run.
-pub fn render(sc: &Scenario, r: &RunRecord) -> Result<String> {
+/// The lot's drawing, shared with the live page (`live_page.rs`).
+pub const LOT_VIEW_JS: &str = include_str!("assets/lot_view.js");
+
+/// A page template with the shared drawing and `data` inlined (`</` escaped, so no
+/// string in the data can end the script).
+pub fn inline(template: &str, data: &serde_json::Value) -> Result<String> {
+    let blob = serde_json::to_string(data)?.replace("</", "<\\/");
+    Ok(template
+        .replace("/*LOT_VIEW*/", LOT_VIEW_JS)
+        .replace("/*RUN_DATA*/null", &blob))
+}
+
+/// The scenario's lot as the drawing takes it (`lot_view.js`): bounds, drivable area,
+/// obstacles, spaces (id, corners, taken at the start) and the vehicle.
+pub fn lot_json(sc: &Scenario) -> serde_json::Value {
     let lo = sc.drivable.aabb_min();
     let hi = sc.drivable.aabb_max();
-    let data = json!({
+    json!({
         "scenario": sc.name,
         "description": sc.description,
         "bounds": [lo.x, lo.y, hi.x, hi.y],
@@ -34,12 +47,26 @@ pub fn render(sc: &Scenario, r: &RunRecord) -> Result<String> {
             "id": s.id,
             "corners": s.corners().iter().map(|c| [c.x, c.y]).collect::<Vec<_>>(),
             "occupied_at_start": s.occupied,
-            "occupied_at_s": r.spaces.iter().find(|x| x.id == s.id).and_then(|x| x.occupied_at_s),
         })).collect::<Vec<_>>(),
-        "run": r,
-    });
-    let blob = serde_json::to_string(&data)?.replace("</", "<\\/");
-    Ok(TEMPLATE.replace("/*RUN_DATA*/null", &blob))
+        "vehicle": autopark::io::run_record::VehicleRecord::from(&sc.vehicle),
+    })
+}
+
+/// Renders the report page for a run.
+pub fn render(sc: &Scenario, r: &RunRecord) -> Result<String> {
+    let mut data = lot_json(sc);
+    if let Some(spaces) = data["spaces"].as_array_mut() {
+        for s in spaces {
+            let at = r
+                .spaces
+                .iter()
+                .find(|x| Some(x.id.as_str()) == s["id"].as_str())
+                .and_then(|x| x.occupied_at_s);
+            s["occupied_at_s"] = json!(at);
+        }
+    }
+    data["run"] = serde_json::to_value(r)?;
+    inline(TEMPLATE, &data)
 }
 
 /// Renders the report page for a TPCAP run (local frame): the case's obstacles and goal,
@@ -96,6 +123,5 @@ pub fn render_tpcap(
             "score": score,
         },
     });
-    let blob = serde_json::to_string(&data)?.replace("</", "<\\/");
-    Ok(TEMPLATE.replace("/*RUN_DATA*/null", &blob))
+    inline(TEMPLATE, &data)
 }

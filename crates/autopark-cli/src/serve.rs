@@ -7,6 +7,7 @@
 use crate::live_feed::{FeedOptions, MqttFeed};
 use crate::live_link::{lock, Counters, Link};
 use crate::live_topics::Topics;
+use crate::live_view::LiveView;
 use anyhow::{bail, Context, Result};
 use autopark::io::run_record::RunRecord;
 use autopark::model::lot_state::SpaceState;
@@ -63,6 +64,11 @@ pub struct Args {
     /// feature: `cargo build --features autopark-cli/tls`).
     #[arg(long)]
     tls_ca: Option<PathBuf>,
+    /// Serve the live page (the lot, the car, its plans, the net's marking, the spaces as
+    /// the sensors report them) over HTTP here: PORT (on 127.0.0.1) or IP:PORT. Routes
+    /// `GET /`, `/state` (JSON), `/events` (server-sent events); nothing else.
+    #[arg(long, value_name = "ADDR")]
+    http: Option<String>,
     /// Seed (default: the scenario's).
     #[arg(long)]
     seed: Option<u64>,
@@ -239,7 +245,19 @@ pub fn run(args: Args) -> Result<()> {
         args.username.as_deref(),
         args.tls_ca.as_deref(),
     )?;
+    let http = args
+        .http
+        .as_deref()
+        .map(crate::live_http::parse_addr)
+        .transpose()?;
     let link = Link::start(opts, topics.clone());
+    let mut lot = crate::report::lot_json(&sc);
+    lot["lot"] = json!(sc.lot);
+    let view = LiveView::new(lot, link.shared().clone());
+    if let Some(addr) = http {
+        let bound = crate::live_http::start(addr, view.clone())?;
+        eprintln!("serve: live page on http://{bound}/ (GET /, /state, /events)");
+    }
     connect(&link, &args.broker, args.retry)?;
     std::thread::sleep(Duration::from_millis(args.settle_ms));
     // The retained reports known before the start set the lot the net is built on.
@@ -263,7 +281,7 @@ pub fn run(args: Args) -> Result<()> {
         ttl: args.ttl_s.map(Duration::from_secs_f64),
         link_timeout: Duration::from_secs_f64(args.link_timeout_s),
     };
-    let mut feed = MqttFeed::new(&link, &topics, feed_opts);
+    let mut feed = MqttFeed::new(&link, &topics, feed_opts, view);
     eprintln!(
         "serve: lot {} on {} at speed {}, {} retained report(s) before the start",
         sc.lot,
@@ -306,10 +324,17 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     if !args.exit_when_done {
-        eprintln!("serve: the run is over; status kept on the broker (interrupt to stop)");
+        eprintln!(
+            "serve: the run is over; status kept on the broker and the live page (interrupt to stop)"
+        );
         loop {
             std::thread::sleep(Duration::from_secs(3600));
         }
+    }
+    if http.is_some() {
+        // The pages' streams send the end (the last pose, the outcome) before the
+        // server goes with the process.
+        std::thread::sleep(crate::live_http::LAST_WORD);
     }
     link.close(Duration::from_secs(2));
     Ok(())

@@ -195,6 +195,8 @@ pub(super) struct ClosedLoop<'a> {
     /// The target space whose taking cut the last drive (told to the feed with the plan
     /// that follows).
     pub(super) target_taken: Option<String>,
+    /// Markings and events the feed was told of (`live.rs`).
+    pub(super) told: (usize, usize),
 }
 
 impl<'a> ClosedLoop<'a> {
@@ -233,6 +235,7 @@ impl<'a> ClosedLoop<'a> {
             link_stop: false,
             stood_s: 0.0,
             target_taken: None,
+            told: (0, 0),
         }
     }
 

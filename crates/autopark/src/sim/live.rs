@@ -32,6 +32,7 @@ pub fn simulate_live(
     let mut run = ClosedLoop::new(scenario, source, opts);
     run.feed = Some(feed);
     run.run(controller, &LazyCaches::new());
+    run.tell_recorded();
     run.record(wall.elapsed().as_secs_f64() * 1e3)
 }
 
@@ -39,6 +40,10 @@ impl ClosedLoop<'_> {
     /// Asks the feed (if any) at the step at `abs_t`; its changes become events due now.
     /// Returns whether the link is down.
     pub(super) fn poll_feed(&mut self, abs_t: f64, pose: Pose, v_mps: f64) -> bool {
+        if self.feed.is_none() {
+            return false;
+        }
+        self.tell_recorded();
         let Some(feed) = self.feed.as_mut() else {
             return false;
         };
@@ -55,8 +60,22 @@ impl ClosedLoop<'_> {
         tick.link_lost
     }
 
+    /// Tells the feed (if any) of the markings and events recorded since it was last told.
+    pub(super) fn tell_recorded(&mut self) {
+        let Some(feed) = self.feed.as_mut() else {
+            return;
+        };
+        let (m, e) = self.told;
+        feed.recorded(
+            self.markings.get(m..).unwrap_or_default(),
+            self.events.get(e..).unwrap_or_default(),
+        );
+        self.told = (self.markings.len(), self.events.len());
+    }
+
     /// Tells the feed of the plan just recorded.
     pub(super) fn tell_plan(&mut self) {
+        self.tell_recorded();
         let taken = self.target_taken.take();
         if let (Some(feed), Some(p)) = (self.feed.as_mut(), self.plans.last()) {
             feed.planned(self.t, p, taken.as_deref());

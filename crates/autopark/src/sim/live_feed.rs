@@ -2,7 +2,7 @@
 //! (`live.rs` runs it). No network or clock here: `autopark serve` implements it over
 //! MQTT, a test may implement it with a script.
 
-use crate::io::run_record::PlanRecord;
+use crate::io::run_record::{EventRecord, MarkingRecord, PlanRecord};
 use crate::model::vehicle::Pose;
 use serde::{Deserialize, Serialize};
 
@@ -37,4 +37,9 @@ pub trait LiveFeed {
     /// The car stands at `t_s` because the link is down: wait until it returns, and say
     /// the simulated time at which the car may go on, or `None` to give up.
     fn wait_for_link(&mut self, t_s: f64) -> Option<f64>;
+    /// What the run recorded since the last call, in order: the kernel's markings and
+    /// the run's events (what a live view shows besides the car; `run.json` has them
+    /// all at the end). Told before each tick and plan, and once when the run ends. By
+    /// default ignored.
+    fn recorded(&mut self, _markings: &[MarkingRecord], _events: &[EventRecord]) {}
 }
