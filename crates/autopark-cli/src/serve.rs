@@ -156,6 +156,13 @@ pub fn mqtt_options(
 #[cfg(feature = "tls")]
 fn set_tls(o: &mut rumqttc::MqttOptions, ca: &std::path::Path) -> Result<()> {
     let pem = std::fs::read(ca).with_context(|| format!("--tls-ca: reading {}", ca.display()))?;
+    // Said here, naming the file, rather than as a connection error later.
+    if !pem.windows(27).any(|w| w == b"-----BEGIN CERTIFICATE-----") {
+        bail!(
+            "--tls-ca {}: no PEM certificate (-----BEGIN CERTIFICATE-----) in it",
+            ca.display()
+        );
+    }
     o.set_transport(rumqttc::Transport::tls(pem, None, None));
     Ok(())
 }
