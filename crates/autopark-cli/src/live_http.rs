@@ -7,9 +7,11 @@
 //! | `GET /state` | the state as JSON (`LiveView::state`) |
 //! | `GET /events` | server-sent events: `pose` (10 Hz), `plan`, `marking`, `spaces`, `event`, `status` as they change |
 //!
-//! Anything else is 404, another method on a route 405. The request's target is only
-//! ever compared with these three strings: no file is read for a request, and nothing a
-//! request says reaches the run (the view is read, never written).
+//! Anything else is 404, another method on a route 405; on loopback (the default), a
+//! request whose `Host` is not 127.0.0.1, localhost or [::1] is 403 (DNS rebinding).
+//! The request's target is only ever compared with these three strings: no file is
+//! read for a request, and nothing a request says reaches the run (the view is read,
+//! never written).
 //!
 //! Why by hand on `std::net` rather than a crate: the server needs the request line and
 //! nothing else of HTTP (no bodies, no keep-alive, no headers read), and its one
@@ -94,6 +96,7 @@ pub fn start(addr: SocketAddr, view: LiveView) -> Result<SocketAddr> {
     let listener =
         TcpListener::bind(addr).with_context(|| format!("--http {addr}: cannot listen there"))?;
     let bound = listener.local_addr()?;
+    let loopback = bound.ip().is_loopback();
     let clients = Arc::new(AtomicUsize::new(0));
     std::thread::Builder::new()
         .name("live-http".into())
@@ -114,7 +117,7 @@ pub fn start(addr: SocketAddr, view: LiveView) -> Result<SocketAddr> {
                 let spawned = std::thread::Builder::new()
                     .name("live-http-client".into())
                     .spawn(move || {
-                        let _ = serve_client(stream, &view);
+                        let _ = serve_client(stream, &view, loopback);
                         count.fetch_sub(1, Ordering::SeqCst);
                     });
                 if spawned.is_err() {
@@ -128,7 +131,7 @@ pub fn start(addr: SocketAddr, view: LiveView) -> Result<SocketAddr> {
 }
 
 /// One connection: reads the request line, answers, closes.
-fn serve_client(mut stream: TcpStream, view: &LiveView) -> Result<()> {
+fn serve_client(mut stream: TcpStream, view: &LiveView, loopback: bool) -> Result<()> {
     stream.set_read_timeout(Some(IO_TIMEOUT))?;
     stream.set_write_timeout(Some(IO_TIMEOUT))?;
     let head = match read_head(&mut stream) {
@@ -141,6 +144,14 @@ fn serve_client(mut stream: TcpStream, view: &LiveView) -> Result<()> {
     let Some((method, target)) = request_line(&head) else {
         return reply_and_close(stream, 400, "text/plain", b"bad request\n");
     };
+    if loopback && !host_is_loopback(&head) {
+        return reply_and_close(
+            stream,
+            403,
+            "text/plain",
+            b"this server answers to 127.0.0.1, localhost or [::1] only\n",
+        );
+    }
     let Some(route) = Route::of(target) else {
         return reply_and_close(stream, 404, "text/plain", b"not found\n");
     };
@@ -187,6 +198,28 @@ fn read_head(stream: &mut TcpStream) -> Result<Vec<u8>, HeadError> {
     }
 }
 
+/// Whether the request's `Host` names this machine's loopback (or is absent, as from an
+/// HTTP/1.0 client). A server on loopback refuses other names: a page elsewhere whose
+/// name is made to resolve to 127.0.0.1 (DNS rebinding) sends its own name, and must
+/// not read the state.
+fn host_is_loopback(head: &[u8]) -> bool {
+    let text = String::from_utf8_lossy(head);
+    let mut headers = text.lines().skip(1).take_while(|l| !l.trim().is_empty());
+    let Some(value) = headers.find_map(|l| {
+        let (name, value) = l.split_once(':')?;
+        name.trim()
+            .eq_ignore_ascii_case("host")
+            .then(|| value.trim().to_ascii_lowercase())
+    }) else {
+        return true;
+    };
+    let name = match value.strip_prefix('[') {
+        Some(v6) => v6.split(']').next().unwrap_or(""),
+        None => value.split(':').next().unwrap_or(""),
+    };
+    matches!(name, "127.0.0.1" | "localhost" | "::1")
+}
+
 /// `METHOD TARGET HTTP/x.y` of the head's first line.
 fn request_line(head: &[u8]) -> Option<(&str, &str)> {
     let end = head.iter().position(|&b| b == b'\n')?;
@@ -205,6 +238,7 @@ fn reason(code: u16) -> &'static str {
     match code {
         200 => "OK",
         400 => "Bad Request",
+        403 => "Forbidden",
         404 => "Not Found",
         405 => "Method Not Allowed",
         431 => "Request Header Fields Too Large",
@@ -318,6 +352,33 @@ mod tests {
         assert_eq!(request_line(b"GET / HTTP/2\r\n\r\n"), None);
         assert_eq!(request_line(b"GET  / HTTP/1.1\r\n\r\n"), None);
         assert_eq!(request_line(b"\xff / HTTP/1.1\r\n\r\n"), None);
+    }
+
+    #[test]
+    fn on_loopback_only_loopback_names_are_answered() {
+        let head = |host: &str| format!("GET / HTTP/1.1\r\nHost: {host}\r\n\r\n");
+        for ok in [
+            "127.0.0.1:8080",
+            "localhost:8080",
+            "LOCALHOST",
+            "[::1]:8080",
+            "127.0.0.1",
+        ] {
+            assert!(host_is_loopback(head(ok).as_bytes()), "{ok}");
+        }
+        for bad in [
+            "evil.example:8080",
+            "127.0.0.1.evil.example",
+            "[::2]:80",
+            "localhost.evil",
+            "",
+        ] {
+            assert!(!host_is_loopback(head(bad).as_bytes()), "{bad}");
+        }
+        assert!(
+            host_is_loopback(b"GET / HTTP/1.0\r\n\r\n"),
+            "no Host: HTTP/1.0"
+        );
     }
 
     #[test]

@@ -627,6 +627,17 @@ fn the_page_server_has_fixed_read_only_routes_on_loopback() {
     assert_eq!(http(port, b"GARBAGE\r\n\r\n").0, 400);
     let big = format!("GET / HTTP/1.1\r\nX: {}\r\n\r\n", "a".repeat(20_000));
     assert_eq!(http(port, big.as_bytes()).0, 431);
+    // On loopback, another name for this machine is refused (DNS rebinding).
+    let (code, head, _) = http(
+        port,
+        format!("GET /state HTTP/1.1\r\nHost: rebound.example:{port}\r\n\r\n").as_bytes(),
+    );
+    assert_eq!(code, 403, "{head}");
+    let (code, _, _) = http(
+        port,
+        format!("GET /state HTTP/1.1\r\nHost: localhost:{port}\r\n\r\n").as_bytes(),
+    );
+    assert_eq!(code, 200);
     // The POST changed nothing.
     assert_eq!(state(port)["lot"]["lot"], "paper-lot");
 
