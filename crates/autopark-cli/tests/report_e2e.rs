@@ -6,49 +6,23 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-fn chromium() -> Option<PathBuf> {
-    ["chromium", "chromium-browser", "google-chrome"]
-        .iter()
-        .find_map(|name| {
-            std::env::var_os("PATH").and_then(|paths| {
-                std::env::split_paths(&paths)
-                    .map(|d| d.join(name))
-                    .find(|p| p.is_file())
-            })
-        })
-}
+mod common;
 
+use common::browser;
+
+/// The shared headless flags, and the two a report opened from disk needs: file access
+/// for the page's own directory, and virtual time for its animation to run.
 fn browser_args(profile: &std::path::Path) -> Vec<String> {
-    [
-        "--headless",
-        "--no-sandbox",
-        "--disable-gpu",
-        "--disable-quic",
-        "--no-first-run",
-        "--disable-background-networking",
-        "--disable-component-update",
-        "--disable-sync",
-        "--allow-file-access-from-files",
-        "--virtual-time-budget=4000",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .chain([format!("--user-data-dir={}", profile.display())])
-    .collect()
+    let mut a = browser::args(profile);
+    a.extend([
+        "--allow-file-access-from-files".to_string(),
+        "--virtual-time-budget=4000".to_string(),
+    ]);
+    a
 }
 
-/// The browser, or `None` (the test skips) when there is none; under CI a missing
-/// browser is a failure.
 fn browser_or_skip() -> Option<PathBuf> {
-    let b = chromium();
-    if b.is_none() {
-        assert!(
-            std::env::var("CI").is_err(),
-            "CI must have chromium installed (.ci/run installs it)"
-        );
-        eprintln!("skipped: no chromium on PATH");
-    }
-    b
+    browser::browser_or_skip("report_e2e")
 }
 
 /// The page's DOM after its script ran, and its `#status` line, which must report no
