@@ -357,14 +357,20 @@ impl AisleGrid {
                 return Some(i);
             }
         }
-        self.cells
-            .iter()
-            .enumerate()
-            .min_by(|(_, a), (_, b)| {
-                a.centre
-                    .distance_squared(c)
-                    .total_cmp(&b.centre.distance_squared(c))
-            })
-            .map(|(i, _)| i)
+        nearest_cell(&self.cells, c)
     }
+}
+
+/// The index of the cell whose centre is nearest `c` (the first of equals): where a pose
+/// outside every cell's rectangle is placed, in one aisle or in the whole network.
+pub(crate) fn nearest_cell(cells: &[Cell], c: DVec2) -> Option<usize> {
+    cells
+        .iter()
+        .enumerate()
+        .min_by(|(_, a), (_, b)| {
+            a.centre
+                .distance_squared(c)
+                .total_cmp(&b.centre.distance_squared(c))
+        })
+        .map(|(i, _)| i)
 }

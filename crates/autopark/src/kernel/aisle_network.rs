@@ -6,7 +6,7 @@
 //! numbered aisle by aisle, so that a move inside an aisle and a turn between two are
 //! both arcs between cell places, and the net's routes cross the whole network.
 
-use super::aisle::{AisleError, AisleGrid, Cell};
+use super::aisle::{nearest_cell, AisleError, AisleGrid, Cell};
 use crate::collision::World;
 use crate::model::angle::wrap_pi;
 use crate::model::scenario::Scenario;
@@ -162,15 +162,7 @@ impl AisleNetwork {
             }
         }
         let c = self.first()?.footprint_centre(pose);
-        self.cells
-            .iter()
-            .enumerate()
-            .min_by(|(_, a), (_, b)| {
-                a.centre
-                    .distance_squared(c)
-                    .total_cmp(&b.centre.distance_squared(c))
-            })
-            .map(|(i, _)| i)
+        nearest_cell(&self.cells, c)
     }
 
     /// The aisle a space's manoeuvre starts from: one heading as the space's approach

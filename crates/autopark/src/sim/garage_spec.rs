@@ -165,6 +165,51 @@ pub(crate) fn layout(spec: &GarageSpec) -> RowLayout {
     }
 }
 
+/// One row of `n` spaces beside an aisle, the first centred at `x_first`: south of the
+/// aisle (`north` false) its edge is at `y_edge` and the spaces lie below it, north of it
+/// above. Each space is taken with the spec's occupancy, drawn from `rng` in row order
+/// (so both garage shapes draw as they always did); `id(i)` names the i-th space.
+pub(crate) fn row_of_spaces(
+    spec: &GarageSpec,
+    row: &RowLayout,
+    (x_first, y_edge, north): (f64, f64, bool),
+    id: impl Fn(usize) -> String,
+    rng: &mut rand::rngs::ChaCha8Rng,
+) -> Vec<crate::io::scenario_toml::SpaceFile> {
+    use rand::RngExt;
+    let (y, heading, side) = if north {
+        let side = match row.south_side {
+            Side::Left => Side::Right,
+            Side::Right => Side::Left,
+        };
+        (
+            y_edge + row.centre_from_edge_m,
+            -row.south_heading_deg,
+            side,
+        )
+    } else {
+        (
+            y_edge - row.centre_from_edge_m,
+            row.south_heading_deg,
+            row.south_side,
+        )
+    };
+    (0..spec.spaces_per_row)
+        .map(|i| crate::io::scenario_toml::SpaceFile {
+            id: id(i),
+            kind: spec.kind,
+            center: [x_first + i as f64 * row.pitch_m, y],
+            length_m: row.length_m,
+            width_m: row.width_m,
+            heading_deg: heading,
+            aisle_side: side,
+            occupied: rng.random_bool(spec.occupancy),
+            angle_deg: row.angle_deg,
+            entry: None,
+        })
+        .collect()
+}
+
 pub(crate) fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<[f64; 2]> {
     vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]]
 }

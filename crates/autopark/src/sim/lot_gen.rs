@@ -6,14 +6,14 @@
 //! row are one geometry moved along the aisle, as real garages are, which is what the
 //! kernel's shared manoeuvre caches exploit.
 
-use super::garage_spec::{layout, rect};
+use super::garage_spec::{layout, rect, row_of_spaces};
 pub use super::garage_spec::{GarageError, GarageSpec, MAX_ROWS, MAX_SPACES};
-use crate::io::scenario_toml::{ObstacleFile, PoseFile, ScenarioFile, SpaceFile};
+use crate::io::scenario_toml::{ObstacleFile, PoseFile, ScenarioFile};
 use crate::model::settings::Family;
-use crate::model::space::{Side, SpaceKind};
+use crate::model::space::SpaceKind;
 use crate::model::world::ObstacleKind;
 use rand::rngs::ChaCha8Rng;
-use rand::{RngExt, SeedableRng};
+use rand::SeedableRng;
 
 /// Room before the first and after the last space along the aisle, metres: the car
 /// starts 4 m into it.
@@ -68,34 +68,15 @@ pub fn garage(spec: &GarageSpec) -> Result<ScenarioFile, GarageError> {
     let mut spaces = Vec::with_capacity(spec.rows * n);
     for r in 0..spec.rows {
         let north = r == 1;
-        for i in 0..n {
-            let x = x_first + i as f64 * row.pitch_m;
-            let (y, heading, side) = if north {
-                let side = match row.south_side {
-                    Side::Left => Side::Right,
-                    Side::Right => Side::Left,
-                };
-                (w + row.centre_from_edge_m, -row.south_heading_deg, side)
-            } else {
-                (
-                    -row.centre_from_edge_m,
-                    row.south_heading_deg,
-                    row.south_side,
-                )
-            };
-            spaces.push(SpaceFile {
-                id: format!("{}{}", if north { "N" } else { "S" }, i + 1),
-                kind: spec.kind,
-                center: [x, y],
-                length_m: row.length_m,
-                width_m: row.width_m,
-                heading_deg: heading,
-                aisle_side: side,
-                occupied: rng.random_bool(spec.occupancy),
-                angle_deg: row.angle_deg,
-                entry: None,
-            });
-        }
+        let (y_edge, tag) = if north { (w, "N") } else { (0.0, "S") };
+        let id = |i: usize| format!("{tag}{}", i + 1);
+        spaces.extend(row_of_spaces(
+            spec,
+            &row,
+            (x_first, y_edge, north),
+            id,
+            &mut rng,
+        ));
     }
     Ok(ScenarioFile {
         name: format!(

@@ -13,14 +13,13 @@
 //! Back-to-back rows are parted by a wall, so a car changes aisle only at a junction.
 //! The car enters at the foot of the west cross aisle, heading north.
 
-use super::garage_spec::{rect, GarageSpec, RowLayout};
+use super::garage_spec::{rect, row_of_spaces, GarageSpec, RowLayout};
 use crate::io::aisle_table::AisleFile;
-use crate::io::scenario_toml::{ObstacleFile, PoseFile, ScenarioFile, SpaceFile};
+use crate::io::scenario_toml::{ObstacleFile, PoseFile, ScenarioFile};
 use crate::model::settings::Family;
-use crate::model::space::Side;
 use crate::model::world::ObstacleKind;
 use rand::rngs::ChaCha8Rng;
-use rand::{RngExt, SeedableRng};
+use rand::SeedableRng;
 
 /// Room between a cross aisle and the first (or last) space of a row, metres: a car
 /// turning into the aisle sweeps past the row's end.
@@ -89,38 +88,15 @@ pub(crate) fn ring(spec: &GarageSpec, row: &RowLayout) -> ScenarioFile {
     let mut spaces = Vec::with_capacity(spec.rows * n);
     for r in 0..spec.rows {
         let (k, north) = (r / 2, r % 2 == 1);
-        for i in 0..n {
-            let x = x_first + i as f64 * row.pitch_m;
-            let (y, heading, side) = if north {
-                let side = match row.south_side {
-                    Side::Left => Side::Right,
-                    Side::Right => Side::Left,
-                };
-                (
-                    y_of(k) + w + row.centre_from_edge_m,
-                    -row.south_heading_deg,
-                    side,
-                )
-            } else {
-                (
-                    y_of(k) - row.centre_from_edge_m,
-                    row.south_heading_deg,
-                    row.south_side,
-                )
-            };
-            spaces.push(SpaceFile {
-                id: format!("R{}S{}", r + 1, i + 1),
-                kind: spec.kind,
-                center: [x, y],
-                length_m: row.length_m,
-                width_m: row.width_m,
-                heading_deg: heading,
-                aisle_side: side,
-                occupied: rng.random_bool(spec.occupancy),
-                angle_deg: row.angle_deg,
-                entry: None,
-            });
-        }
+        let y_edge = if north { y_of(k) + w } else { y_of(k) };
+        let id = |i: usize| format!("R{}S{}", r + 1, i + 1);
+        spaces.extend(row_of_spaces(
+            spec,
+            row,
+            (x_first, y_edge, north),
+            id,
+            &mut rng,
+        ));
     }
     ScenarioFile {
         name: format!("garage-{}x{}-{:?}", spec.rows, n, spec.kind).to_lowercase(),
