@@ -173,7 +173,15 @@ echo "  $ autopark batch paper-lot-real-car.toml with [plant] bias_m = 0, bias_h
 sensors="$here/scenarios/paper-lot-park-sensors.toml"
 echo "  $ autopark batch scenarios/paper-lot-park-sensors.toml --runs 1000 ${real[*]}"
 "$bin" batch "$sensors" --runs 1000 "${real[@]}" --out "$out/park-sensors" 2>/dev/null \
-  | grep -E '^(parked|collisions|guard)' | sed 's/^/  /'
+  | grep -E '^(parked|collisions|guard|length|gear|final)' | sed 's/^/  /'
+# The continuous-curvature family (the paper's quintic) against the arcs and their
+# steering stops, on the same runs.
+sensors_quintic="$out/paper-lot-park-sensors-quintic.toml"
+sed -e 's/^family = "arcs"$/family = "quintic"/' \
+  -e "s|^file = \"../controllers/|file = \"$here/controllers/|" "$sensors" > "$sensors_quintic"
+echo "  $ autopark batch paper-lot-park-sensors.toml with [planner] family = \"quintic\" --runs 1000 ${real[*]}"
+"$bin" batch "$sensors_quintic" --runs 1000 "${real[@]}" --out "$out/park-sensors-quintic" 2>/dev/null \
+  | grep -E '^(parked|collisions|length|gear|final)' | sed 's/^/  /'
 sensors_harsh="$out/paper-lot-park-sensors-harsh.toml"
 sed -e 's/^preset = "realistic"$/preset = "harsh"/' -e '/^slot_noise/d' \
   -e "s|^file = \"../controllers/|file = \"$here/controllers/|" "$sensors" > "$sensors_harsh"

@@ -15,6 +15,11 @@ use std::time::{Duration, Instant};
 /// Simulated time between two pose messages, s (10 Hz at `--speed 1`).
 pub const POSE_PERIOD_S: f64 = 0.1;
 
+/// The first multiple of [`POSE_PERIOD_S`] after `t_s`.
+fn next_period(t_s: f64) -> f64 {
+    (t_s / POSE_PERIOD_S).floor() * POSE_PERIOD_S + POSE_PERIOD_S
+}
+
 /// A step later than this on the clock re-anchors it rather than rushing the steps
 /// after it (planning takes wall time during which the car stands still), wall s.
 const LATE_S: f64 = 0.1;
@@ -147,30 +152,30 @@ impl LiveFeed for MqttFeed<'_> {
         for (c, at) in &changes {
             self.arrived.insert(c.space.clone(), *at);
         }
+        let car = CarPose {
+            t: t_s,
+            x: pose.x,
+            y: pose.y,
+            theta: pose.theta,
+            v: v_mps,
+        };
         if t_s + 1e-9 >= self.next_pose_s && link_up {
-            let body = json!({
-                "t": t_s, "x": pose.x, "y": pose.y, "theta": pose.theta, "v": v_mps,
-            });
+            let body = crate::live_view::pose_json(car);
             self.link.publish(
                 &self.topics.car("pose"),
                 body.to_string().into_bytes(),
                 false,
             );
-            self.next_pose_s = (t_s / POSE_PERIOD_S).floor() * POSE_PERIOD_S + POSE_PERIOD_S;
+            self.next_pose_s = next_period(t_s);
         }
         {
             let mut p = self.view.progress();
             p.t_s = t_s;
-            p.pose = Some(CarPose {
-                t: t_s,
-                x: pose.x,
-                y: pose.y,
-                theta: pose.theta,
-                v: v_mps,
-            });
+            p.pose = Some(car);
+            // The page's trail at the pose topic's rate, kept while the link is down too.
             if t_s + 1e-9 >= self.next_trail_s {
                 p.push_trail(pose.x, pose.y);
-                self.next_trail_s = (t_s / POSE_PERIOD_S).floor() * POSE_PERIOD_S + POSE_PERIOD_S;
+                self.next_trail_s = next_period(t_s);
             }
         }
         if now.duration_since(self.last_status) > Duration::from_secs(1) && link_up {

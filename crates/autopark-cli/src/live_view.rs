@@ -264,7 +264,8 @@ fn status(p: &Progress, (up, counters): (bool, Counters)) -> Value {
     s
 }
 
-fn pose_json(p: CarPose) -> Value {
+/// The pose as JSON: the pose topic's payload and the page's `pose` event.
+pub(crate) fn pose_json(p: CarPose) -> Value {
     json!({ "t": p.t, "x": p.x, "y": p.y, "theta": p.theta, "v": p.v })
 }
 

@@ -38,15 +38,6 @@ pub struct SimulatedCar {
     estimate: BiasEstimate,
 }
 
-/// The pose of every space of a scenario, as the lot map holds it: what a car with park
-/// sensors can localise against.
-pub fn space_landmarks(sc: &Scenario) -> Vec<Pose> {
-    sc.spaces
-        .iter()
-        .map(|s| Pose::new(s.center.x, s.center.y, s.heading_rad))
-        .collect()
-}
-
 impl SimulatedCar {
     /// A car at rest with its wheels straight, its biases zero and its noise drawn from
     /// `seed`.
@@ -68,6 +59,23 @@ impl SimulatedCar {
     pub fn with_landmarks(mut self, landmarks: Vec<Pose>) -> Self {
         self.landmarks = landmarks;
         self
+    }
+
+    /// [`Self::new`] in the lot of `sc`: with park sensors (`slot_range_m` > 0) the car
+    /// knows the pose of every space, as the lot map holds it; without them it keeps no
+    /// map (nothing is collected per run).
+    pub fn in_lot(params: PlantParams, seed: u64, sc: &Scenario) -> Self {
+        let car = SimulatedCar::new(params, seed);
+        if params.slot_range_m > 0.0 {
+            let spaces = sc.spaces.iter();
+            car.with_landmarks(
+                spaces
+                    .map(|s| Pose::new(s.center.x, s.center.y, s.heading_rad))
+                    .collect(),
+            )
+        } else {
+            car
+        }
     }
 
     /// The bias the car believes it has (x m, y m, heading rad), zero without slot

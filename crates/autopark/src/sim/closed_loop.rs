@@ -233,8 +233,7 @@ impl<'a> ClosedLoop<'a> {
             reason: String::new(),
             target: None,
             final_err: (f64::NAN, f64::NAN),
-            car: SimulatedCar::new(opts.plant, opts.plant_seed)
-                .with_landmarks(crate::sim::car::space_landmarks(scenario)),
+            car: SimulatedCar::in_lot(opts.plant, opts.plant_seed, scenario),
             feed: None,
             link_stop: false,
             stood_s: 0.0,

@@ -219,8 +219,7 @@ fn drive(
     opts.set_plant(plant);
     opts.track.law = law;
     let track_opts: TrackOptions = opts.track;
-    let mut car =
-        SimulatedCar::new(plant, p.seed).with_landmarks(crate::sim::car::space_landmarks(&p.sc));
+    let mut car = SimulatedCar::in_lot(plant, p.seed, &p.sc);
     let mut ctrl = controller.clone();
     track_path_near_obstacles(
         &mut ctrl,
