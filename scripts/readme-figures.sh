@@ -113,7 +113,7 @@ print(f'{done} of {len(r["cars"])} done, {r["collisions"]} contact steps, {r["de
       f'waiting p50 {r["waited_p50_s"]:.2f} s / p95 {r["waited_p95_s"]:.2f} s')
 PY
 }
-for sc in garage-swap garage-rush-hour; do
+for sc in garage-swap garage-rush-hour garage-ring-fleet; do
   for flag in "" --banker --no-reservation; do
     [ "$sc" = garage-rush-hour ] && [ "$flag" = --no-reservation ] && continue
     "$bin" run "$here/scenarios/$sc.toml" $flag --out "$out/$sc$flag" > /dev/null 2>&1 || true

@@ -23,13 +23,7 @@ pub fn render(sc: &Scenario, r: &FleetRecord) -> Result<String> {
     }
     all_free.cars.clear();
     let kernel = KernelRoutes::new(&all_free).context("the lot's aisle grid")?;
-    let grid = kernel
-        .kernel()
-        .lot()
-        .grid()
-        .single()
-        .context("many cars run in lots of one aisle")?;
-    let map = ResourceMap::new(sc, grid);
+    let map = ResourceMap::for_network(sc, kernel.kernel().lot().grid());
     let resources: BTreeMap<String, Vec<[f64; 2]>> = map
         .resources()
         .iter()

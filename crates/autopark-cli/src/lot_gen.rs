@@ -38,6 +38,10 @@ pub struct Args {
     /// (`sim::lot_gen::for_real_car`; without it the file plans as the ideal car drives).
     #[arg(long)]
     real_car: bool,
+    /// Make every aisle of a ring garage (`--rows 3` or more) two-way: cars may drive
+    /// and turn into each aisle heading either way (`sim::lot_gen::two_way`).
+    #[arg(long)]
+    two_way: bool,
 }
 
 fn parse_kind(s: &str) -> Result<SpaceKind, String> {
@@ -62,7 +66,17 @@ pub fn run(a: Args) -> Result<()> {
         occupancy: a.occupancy,
         seed: a.seed,
     };
+    if a.two_way && a.rows < 3 {
+        anyhow::bail!(
+            "argument --two-way: --rows {} writes one aisle, which is two-way already; \
+             --two-way needs a ring garage (--rows 3 or more)",
+            a.rows
+        );
+    }
     let mut file = garage(&spec).context("argument")?;
+    if a.two_way {
+        autopark::sim::lot_gen::two_way(&mut file);
+    }
     if a.real_car {
         autopark::sim::lot_gen::for_real_car(&mut file);
     }

@@ -105,12 +105,11 @@ fn lot(path: &Path) -> Result<(Net, Marking, Vec<LotRoute>)> {
     let net = lot.net();
     let grid = lot.grid();
     for g in &grid.aisles {
-        let name = match g.aisle {
-            0 => "aisle".to_string(),
-            k => format!(
-                "aisle {}",
-                sc.aisles.get(k - 1).map_or("?", |a| a.id.as_str())
-            ),
+        let id = |k: usize| sc.aisles.get(k - 1).map_or("?", |a| a.id.as_str());
+        let name = match (g.aisle, g.reverse_of) {
+            (0, _) => "aisle".to_string(),
+            (_, Some(of)) => format!("aisle {} driven the other way", id(of)),
+            (k, None) => format!("aisle {}", id(k)),
         };
         println!(
             "{}: {name} {:.2} m x {:.2} m, {} rows x {} columns of {:.2} m x {:.2} m; {} free cells, {} blocked",

@@ -263,4 +263,32 @@ fn lot_gen_writes_a_garage_run_can_park_in_and_refuses_bad_sizes() {
         &big,
         &["`rows` = 201", "must lie in 1..=200"],
     );
+    refused(
+        &[
+            "lot-gen",
+            "--rows",
+            "2",
+            "--two-way",
+            "--out",
+            big.to_str().unwrap(),
+        ],
+        &big,
+        &["--two-way", "--rows 2", "--rows 3 or more"],
+    );
+    // A two-way ring: every declared aisle says so.
+    let ring = dir.join("ring.toml");
+    let o = autopark(&[
+        "lot-gen",
+        "--rows",
+        "4",
+        "--spaces-per-row",
+        "10",
+        "--two-way",
+        "--out",
+        ring.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&ring).expect("written");
+    assert_eq!(text.matches("one_way = false").count(), 5);
+    assert_eq!(text.matches("one_way = true").count(), 0);
 }

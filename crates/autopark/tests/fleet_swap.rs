@@ -4,17 +4,15 @@
 //! footprint lies in resources it alone holds; with the naive policy
 //! (`--no-reservation`) the cars lock head-on.
 
-use autopark::geometry::sat::rect_intersects_convex;
-use autopark::geometry::Polygon;
+#[path = "common/fleet_checks.rs"]
+mod fleet_checks;
+
 use autopark::io::fleet_record::{CarOutcome, FleetRecord};
 use autopark::kernel::reservation::Policy;
 use autopark::kernel::resources::ResourceMap;
 use autopark::kernel::routes::KernelRoutes;
-use autopark::model::fleet::CarKind;
 use autopark::model::scenario::Scenario;
-use autopark::model::vehicle::Pose;
 use autopark::sim::fleet::{simulate_fleet, FleetOptions};
-use std::collections::{BTreeMap, BTreeSet};
 
 fn swap() -> Scenario {
     let path =
@@ -30,34 +28,6 @@ fn run(sc: &Scenario, policy: Policy) -> FleetRecord {
     let mut opts = FleetOptions::from_scenario(sc);
     opts.policy = policy;
     simulate_fleet(sc, &opts).expect("fleet run")
-}
-
-/// Where every car stands at time `t` (moving, parked in the lot, waiting in its space),
-/// read from the record alone.
-fn poses_at(sc: &Scenario, r: &FleetRecord, t: f64) -> Vec<(String, Pose, bool)> {
-    let mut out = Vec::new();
-    for (task, car) in sc.cars.iter().zip(&r.cars) {
-        let steps: Vec<_> = r.steps.iter().filter(|s| s.car == car.id).collect();
-        let now = steps.iter().find(|s| (s.t - t).abs() < 1e-9);
-        if let Some(s) = now {
-            out.push((car.id.clone(), Pose::new(s.x, s.y, s.theta), true));
-            continue;
-        }
-        let first = steps.first().map_or(f64::INFINITY, |s| s.t);
-        match &task.kind {
-            CarKind::Leave { space, .. } if t < first => {
-                let home = sc.space(space).expect("space").goal_pose(&sc.vehicle);
-                out.push((car.id.clone(), home, false));
-            }
-            CarKind::Park { .. } if car.outcome == CarOutcome::Parked => {
-                if let Some(last) = steps.last().filter(|s| s.t < t) {
-                    out.push((car.id.clone(), Pose::new(last.x, last.y, last.theta), false));
-                }
-            }
-            _ => {}
-        }
-    }
-    out
 }
 
 #[test]
@@ -95,34 +65,9 @@ fn clean_run(policy: Policy) {
         .events
         .iter()
         .any(|e| e.kind == "replan" && e.detail.starts_with("B:")));
-    // Contacts again, from the trajectories alone: every pair of cars in the lot with
-    // zero margin, and every moving car against the static world (the parked cars that
-    // are not in the fleet as their spaces).
-    let fixed: BTreeSet<&str> = ["S1", "S5", "S6"].into();
-    let world = sc.world_where(|s| fixed.contains(s.id.as_str()));
-    let checker = autopark::collision::ValidityChecker::contact(&sc.vehicle, &world);
-    let times: BTreeSet<u64> = r.steps.iter().map(|s| (s.t * 1e6).round() as u64).collect();
-    assert!(times.len() > 500, "{} steps", times.len());
-    for t in times {
-        let t = t as f64 / 1e6;
-        let cars = poses_at(&sc, &r, t);
-        for (a, (ida, pa, moving)) in cars.iter().enumerate() {
-            let fa = sc.vehicle.footprint(*pa);
-            if *moving {
-                assert!(
-                    checker.slack(*pa).distance_m > 0.0,
-                    "{ida} touches the lot at {t}"
-                );
-            }
-            for (idb, pb, _) in &cars[a + 1..] {
-                let fb = Polygon::new(sc.vehicle.footprint(*pb).corners().to_vec()).unwrap();
-                assert!(
-                    !rect_intersects_convex(&fa, &fb),
-                    "{ida} touches {idb} at {t}"
-                );
-            }
-        }
-    }
+    // Contacts again, from the trajectories alone.
+    let steps = fleet_checks::assert_no_contact_on_trajectories(&sc, &r);
+    assert!(steps > 500, "{steps} steps");
 }
 
 #[test]
@@ -140,32 +85,7 @@ fn footprints_in_held_resources(policy: Policy) {
     free.cars.clear();
     let kernel = KernelRoutes::new(&free).expect("kernel");
     let map = ResourceMap::new(&sc, kernel.kernel().lot().grid().single().unwrap());
-    let names: Vec<&str> = map.resources().iter().map(|r| r.name.as_str()).collect();
-    assert_eq!(r.resources, names);
-    let mut checked = 0;
-    for s in &r.steps {
-        let held: &BTreeMap<String, String> = &r
-            .markings
-            .iter()
-            .rev()
-            .find(|m| m.t <= s.t + 1e-9)
-            .expect("a marking record")
-            .held;
-        let fp = sc.vehicle.footprint(Pose::new(s.x, s.y, s.theta));
-        let meets = map.footprint_set(&fp, &BTreeSet::new());
-        assert!(!meets.is_empty());
-        for i in meets {
-            let name = &map.resources()[i].name;
-            assert_eq!(
-                held.get(name),
-                Some(&s.car),
-                "{} at {} meets {name}",
-                s.car,
-                s.t
-            );
-            checked += 1;
-        }
-    }
+    let checked = fleet_checks::assert_footprints_in_held_resources(&map, &sc, &r);
     assert!(checked > 1000, "{checked}");
 }
 

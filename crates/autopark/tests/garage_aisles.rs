@@ -1,6 +1,7 @@
 //! Garages of several aisles (issue #15): declared one-way aisles joined at junctions by
 //! forward turns, one lot net over the whole network, and a car that re-plans round
-//! the ring when its space is taken.
+//! the ring when its space is taken; two-way aisles cut for both headings. Many cars in
+//! such a garage: `fleet_garage.rs`.
 
 use autopark::control::TwoStageController;
 use autopark::io::run_record::Outcome;
@@ -32,7 +33,111 @@ fn aisle_id(sc: &Scenario, g: &LotGeometry, node: Node) -> String {
         return String::new();
     };
     let k = g.grid.cells[i].aisle;
-    sc.aisles[k - 1].id.clone()
+    match g.grid.aisles[k - 1].reverse_of {
+        Some(of) => format!("{}~", sc.aisles[of - 1].id),
+        None => sc.aisles[k - 1].id.clone(),
+    }
+}
+
+fn two_way(sc: &Scenario) -> Scenario {
+    let mut s = sc.clone();
+    s.aisles.iter_mut().for_each(|a| a.one_way = false);
+    s
+}
+
+fn turns(sc: &Scenario, g: &LotGeometry) -> BTreeSet<(String, String)> {
+    g.moves
+        .iter()
+        .filter(|m| m.kind == MoveKind::Turn)
+        .map(|m| (aisle_id(sc, g, m.from), aisle_id(sc, g, m.to)))
+        .collect()
+}
+
+/// A two-way aisle is its band cut twice, the second time heading the other way (named
+/// `id~` here), and the junctions join both headings: a car can drive every aisle of a
+/// two-way ring either way and turn at each end of it.
+#[test]
+fn a_two_way_aisle_is_cut_for_both_headings_and_joined_both_ways() {
+    let sc = two_way(&ring(SpaceKind::Perpendicular, 0.3));
+    let g = LotGeometry::compute(&sc).expect("geometry");
+    assert_eq!(g.grid.aisles.len(), 10);
+    for (j, twin) in g.grid.aisles[5..].iter().enumerate() {
+        assert_eq!(twin.reverse_of, Some(j + 1));
+        let of = &g.grid.aisles[j];
+        let turned = autopark::model::angle::wrap_pi(twin.frame.theta - of.frame.theta);
+        assert!((turned.abs() - std::f64::consts::PI).abs() < 1e-9);
+        // The same band: the twin's origin is the far end of the declared left edge.
+        let far_left =
+            autopark::model::vehicle::Pose::new(of.length_m, of.width_m, 0.0).to_world(&of.frame);
+        assert!((twin.frame.position() - far_left.position()).length() < 1e-9);
+        assert_eq!((twin.cols, twin.length_m), (of.cols, of.length_m));
+    }
+    let joined = turns(&sc, &g);
+    // By hand from the ring's layout: at each end of a parking aisle both headings of
+    // the cross aisle turn into it, and it turns into both; at the two corners of the
+    // return aisle each heading turns the one way the corner allows. The one turn
+    // missing, P2 into the east aisle heading north, is a left turn at the top corner,
+    // where the east aisle's band ends 8.8 m past P2's centreline, against the top wall:
+    // no free cell after the crossing leaves room for the fillet.
+    let want: BTreeSet<(String, String)> = [
+        ("west", "P1"),
+        ("west~", "P1"),
+        ("P1~", "west"),
+        ("P1~", "west~"),
+        ("west", "P2"),
+        ("west~", "P2"),
+        ("P2~", "west"),
+        ("P2~", "west~"),
+        ("P1", "east"),
+        ("P1", "east~"),
+        ("east", "P1~"),
+        ("east~", "P1~"),
+        ("P2", "east"),
+        ("east", "P2~"),
+        ("east~", "P2~"),
+        ("east", "return"),
+        ("return~", "east~"),
+        ("return", "west"),
+        ("west~", "return~"),
+    ]
+    .iter()
+    .map(|(a, b)| (a.to_string(), b.to_string()))
+    .collect();
+    assert_eq!(joined, want);
+}
+
+/// A car standing at the east end of P1 facing west, with the one free space in P2:
+/// in the two-way ring it drives P1 westwards, turns north up the west aisle and east
+/// into P2, and parks without the guard; the one-way ring has no cell heading west in
+/// P1, so its kernel has no route and the plan is a direct connection.
+#[test]
+fn a_car_drives_a_two_way_aisle_against_its_declared_heading() {
+    let mut sc = ring(SpaceKind::Perpendicular, 1.0);
+    for s in &mut sc.spaces {
+        s.occupied = s.id != "R3S6";
+    }
+    sc.start = autopark::model::vehicle::Pose::new(26.0, 3.0, std::f64::consts::PI);
+    let sc2 = two_way(&sc);
+    let r = run(&sc2, PlantParams::ideal());
+    assert_eq!(r.outcome, Outcome::Parked, "{}", r.reason);
+    assert_eq!(r.space.as_deref(), Some("R3S6"));
+    assert_eq!((r.collisions, r.touching_motions), (0, 0));
+    let route = &r.plans[0].route;
+    // P1 heading west is network aisle 7 (the second twin); west is 1, P2 is 3.
+    assert!(route[0].starts_with("T5_A7_"), "{route:?}");
+    let turns: Vec<&String> = route.iter().filter(|t| t.starts_with("turn_")).collect();
+    assert_eq!(turns.len(), 2, "{route:?}");
+    assert!(turns[0].starts_with("turn_A7_") && turns[0].contains("_A1_"));
+    assert!(turns[1].starts_with("turn_A1_") && turns[1].contains("_A3_"));
+    let one = run(&sc, PlantParams::ideal());
+    assert!(
+        !one.plans[0]
+            .route
+            .iter()
+            .any(|t| t.starts_with("T5_") || t.starts_with("turn_")),
+        "{:?}",
+        one.plans[0].route
+    );
 }
 
 #[test]
@@ -236,18 +341,4 @@ fn bad_aisles_are_named() {
     .to_string();
     assert!(e.contains("`rows` = 201"), "{e}");
     assert_eq!(sc.aisles.len(), 5);
-}
-
-#[test]
-fn many_cars_in_a_garage_of_several_aisles_are_refused_with_the_reason() {
-    use autopark::model::fleet::{CarKind, CarTask};
-    use autopark::sim::fleet::{simulate_fleet, FleetOptions};
-    let mut sc = ring(SpaceKind::Perpendicular, 0.7);
-    sc.cars = vec![CarTask {
-        id: "c1".into(),
-        arrive_s: 0.0,
-        kind: CarKind::Park { start: sc.start },
-    }];
-    let e = simulate_fleet(&sc, &FleetOptions::from_scenario(&sc)).unwrap_err();
-    assert!(e.to_string().contains("one aisle"), "{e}");
 }

@@ -80,7 +80,9 @@ pub struct Cell {
     /// The rear-axle pose of the car centred in the cell, heading along the aisle.
     pub pose: Pose,
     /// The aisle: 0 for a lot's one aisle between its rows of spaces, k >= 1 for the
-    /// k-th declared aisle of a garage (`scenario.aisles[k - 1]`).
+    /// k-th aisle of a garage's network: the declared aisles first
+    /// (`scenario.aisles[k - 1]`), then the reverse headings of the two-way ones
+    /// ([`AisleGrid::reverse_of`]).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub aisle: usize,
 }
@@ -126,6 +128,10 @@ pub struct AisleGrid {
     /// No cell-to-cell move is driven in reverse (a declared one-way aisle).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub one_way: bool,
+    /// For the cells of a two-way aisle's other heading: the declared aisle's number
+    /// (its band, cut again with the frame turned round).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reverse_of: Option<usize>,
     /// Distance from the rear axle to the footprint's centre, metres.
     centre_offset_m: f64,
 }
@@ -138,6 +144,7 @@ struct Band {
     width_m: f64,
     aisle: usize,
     one_way: bool,
+    reverse_of: Option<usize>,
 }
 
 /// The rear-axle offset behind the footprint centre.
@@ -193,6 +200,7 @@ impl AisleGrid {
             width_m: v_hi - v_lo,
             aisle: 0,
             one_way: false,
+            reverse_of: None,
         };
         AisleGrid::from_band(scenario, world, band)
     }
@@ -210,6 +218,34 @@ impl AisleGrid {
             width_m: aisle.width_m,
             aisle: k,
             one_way: aisle.one_way,
+            reverse_of: None,
+        };
+        AisleGrid::from_band(scenario, world, band)
+    }
+
+    /// The cells of a two-way declared aisle (`scenario.aisles[of - 1]`) driven the
+    /// other way, numbered `k`: the same band, its frame turned round (the origin moves
+    /// to the far end of the left edge), so that cars can enter it, and turn out of it,
+    /// heading either way.
+    pub fn reversed(
+        scenario: &Scenario,
+        world: &World,
+        k: usize,
+        of: usize,
+        aisle: &crate::model::aisle::Aisle,
+    ) -> Result<AisleGrid, AisleError> {
+        let twin = crate::model::aisle::Aisle {
+            from: aisle.to,
+            to: aisle.from,
+            ..aisle.clone()
+        };
+        let band = Band {
+            frame: twin.frame(),
+            length_m: twin.length_m(),
+            width_m: twin.width_m,
+            aisle: k,
+            one_way: false,
+            reverse_of: Some(of),
         };
         AisleGrid::from_band(scenario, world, band)
     }
@@ -223,6 +259,7 @@ impl AisleGrid {
             width_m,
             aisle,
             one_way,
+            reverse_of,
         } = band;
         if width_m.is_nan() || width_m < vehicle.width {
             return Err(AisleError::TooNarrow {
@@ -251,6 +288,7 @@ impl AisleGrid {
             blocked: Vec::new(),
             aisle,
             one_way,
+            reverse_of,
             centre_offset_m: centre_offset(vehicle),
         };
         for row in 1..=ROWS {

@@ -5,6 +5,11 @@
 //! a garage declares its aisles (`[[aisles]]`), each cut into cells on its own. Cells are
 //! numbered aisle by aisle, so that a move inside an aisle and a turn between two are
 //! both arcs between cell places, and the net's routes cross the whole network.
+//!
+//! A cell heads along its aisle, so a two-way aisle is cut twice: once as declared, and
+//! once more with its frame turned round ([`AisleGrid::reversed`]), numbered after every
+//! declared aisle. Cars then enter, drive and leave it heading either way, and the
+//! junctions' turns connect both headings with no special case.
 
 use super::aisle::{nearest_cell, AisleError, AisleGrid, Cell};
 use crate::collision::World;
@@ -37,16 +42,23 @@ impl AisleNetwork {
         let aisles = if scenario.aisles.is_empty() {
             vec![AisleGrid::new(scenario, world)?]
         } else {
-            scenario
-                .aisles
-                .iter()
+            let declared = scenario.aisles.iter().enumerate();
+            let twins = declared
+                .clone()
+                .filter(|(_, a)| !a.one_way)
                 .enumerate()
-                .map(|(i, a)| {
-                    AisleGrid::declared(scenario, world, i + 1, a).map_err(|e| {
-                        AisleError::Declared {
-                            id: a.id.clone(),
-                            reason: Box::new(e),
-                        }
+                .map(|(j, (i, a))| (scenario.aisles.len() + j, Some(i + 1), a));
+            declared
+                .map(|(i, a)| (i, None, a))
+                .chain(twins)
+                .map(|(i, of, a)| {
+                    match of {
+                        None => AisleGrid::declared(scenario, world, i + 1, a),
+                        Some(of) => AisleGrid::reversed(scenario, world, i + 1, of, a),
+                    }
+                    .map_err(|e| AisleError::Declared {
+                        id: a.id.clone(),
+                        reason: Box::new(e),
                     })
                 })
                 .collect::<Result<Vec<_>, _>>()?

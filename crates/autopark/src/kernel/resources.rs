@@ -25,6 +25,7 @@
 
 use crate::geometry::{OrientedRect, Polygon};
 use crate::kernel::aisle::{AisleGrid, ROWS};
+use crate::kernel::aisle_network::AisleNetwork;
 use crate::model::path::{Gear, Path};
 use crate::model::scenario::Scenario;
 use crate::model::vehicle::{Pose, Vehicle};
@@ -36,6 +37,10 @@ use std::collections::BTreeSet;
 /// to parked cars (0.1 m) so a route past an occupied space need not hold it, and large
 /// enough to absorb rounding.
 pub const RESOURCE_MARGIN_M: f64 = 0.05;
+
+/// Side of a garage floor's squares outside the aisle bands, metres: about an aisle
+/// row's width, so a car on the floor holds a few of them, as it holds cells in a band.
+pub const FLOOR_TILE_M: f64 = 2.5;
 
 /// What a resource box is.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -55,6 +60,23 @@ pub enum ResourceKind {
         /// Column.
         col: usize,
     },
+    /// A cell of a garage's declared aisle (`aisle` 1-based, as the lot net's cells).
+    AisleCell {
+        /// The aisle, 1-based in scenario order.
+        aisle: usize,
+        /// Row, as in [`AisleGrid`].
+        row: u8,
+        /// Column.
+        col: usize,
+    },
+    /// A square of a garage's floor outside its aisle bands and spaces (row 1 at the
+    /// drivable area's south edge, column 1 at its west edge).
+    Floor {
+        /// Row of squares, from 1.
+        row: usize,
+        /// Column of squares, from 1.
+        col: usize,
+    },
     /// A parking space.
     Space(String),
 }
@@ -71,17 +93,24 @@ pub struct Resource {
     polygon: Polygon,
 }
 
-/// The lot's resources.
+/// Boxes cut along one frame: columns along its x axis, bands across it.
 #[derive(Debug, Clone)]
-pub struct ResourceMap {
+struct Tiling {
     frame: Pose,
     col_length_m: f64,
     cols: usize,
-    /// (v_low, v_high) of the five horizontal bands, bottom first: band below, rows
-    /// 3, 2, 1, band above; `None` where the band is empty.
+    /// (v_low, v_high) of each band, in the frame; `None` where a band is empty.
     bands: Vec<Option<(f64, f64)>>,
-    /// Resource index of (band 0..5, col - 1).
+    /// Resource index of (band, col - 1); `None` where no box was kept.
     grid: Vec<Vec<Option<usize>>>,
+}
+
+/// The lot's resources.
+#[derive(Debug, Clone)]
+pub struct ResourceMap {
+    /// One tiling for a lot of one aisle; one per aisle band, and the floor's, for a
+    /// garage.
+    tilings: Vec<Tiling>,
     resources: Vec<Resource>,
 }
 
@@ -100,6 +129,14 @@ fn boxed(frame: &Pose, u0: f64, u1: f64, v0: f64, v1: f64) -> OrientedRect {
         center: c.position(),
         half: DVec2::new(0.5 * (u1 - u0), 0.5 * (v1 - v0)),
         axis_u: frame.heading(),
+    }
+}
+
+fn space_rect(s: &crate::model::space::Space) -> OrientedRect {
+    OrientedRect {
+        center: s.center,
+        half: DVec2::new(0.5 * s.length_m, 0.5 * s.width_m),
+        axis_u: DVec2::new(s.heading_rad.cos(), s.heading_rad.sin()),
     }
 }
 
@@ -128,29 +165,122 @@ impl ResourceMap {
             bands.push(Some((f64::from(k) * rw, f64::from(k + 1) * rw)));
         }
         bands.push((v_max > grid.width_m + 1e-9).then_some((grid.width_m, v_max)));
-        let mut resources = Vec::new();
-        let mut cells = vec![vec![None; grid.cols]; bands.len()];
+        let mut map = ResourceMap {
+            tilings: Vec::new(),
+            resources: Vec::new(),
+        };
+        let n_bands = bands.len();
+        map.add_tiling(frame, grid.col_length_m, grid.cols, bands, |b, col| {
+            Some(match b {
+                0 => (
+                    format!("R_B_{col}"),
+                    ResourceKind::Band { above: false, col },
+                ),
+                b if b == n_bands - 1 => (
+                    format!("R_A_{col}"),
+                    ResourceKind::Band { above: true, col },
+                ),
+                _ => {
+                    let row = ROWS + 1 - b as u8;
+                    (format!("R_C{row}_{col}"), ResourceKind::Cell { row, col })
+                }
+            })
+        });
+        map.add_spaces(scenario);
+        map
+    }
+
+    /// The resources of a lot whose cells are `network`'s: [`new`](Self::new) for a
+    /// lot of one aisle; for a garage, each aisle band's cells (a two-way aisle's band
+    /// once, though the kernel cuts it for both headings), the floor outside the bands
+    /// and spaces in [`FLOOR_TILE_M`] squares, and the spaces. Bands overlap at
+    /// junctions; a car in a junction holds the cells of both, which costs concurrency
+    /// and not soundness: the proof in the module docs needs the boxes to cover the
+    /// drivable area, not to tile it.
+    pub fn for_network(scenario: &Scenario, network: &AisleNetwork) -> ResourceMap {
+        if let Some(one) = network.single() {
+            return ResourceMap::new(scenario, one);
+        }
+        let mut map = ResourceMap {
+            tilings: Vec::new(),
+            resources: Vec::new(),
+        };
+        // A two-way aisle's other heading is the same band: its cells are boxes once.
+        for g in network.aisles.iter().filter(|g| g.reverse_of.is_none()) {
+            let rw = g.row_width_m;
+            let bands = (0..ROWS)
+                .map(|k| Some((f64::from(k) * rw, f64::from(k + 1) * rw)))
+                .collect();
+            let k = g.aisle;
+            map.add_tiling(g.frame, g.col_length_m, g.cols, bands, |b, col| {
+                let row = ROWS - b as u8;
+                Some((
+                    format!("R_A{k}_C{row}_{col}"),
+                    ResourceKind::AisleCell { aisle: k, row, col },
+                ))
+            });
+        }
+        map.add_floor(scenario, network);
+        map.add_spaces(scenario);
+        map
+    }
+
+    /// The floor outside the aisle bands and the spaces, in world-aligned squares.
+    fn add_floor(&mut self, scenario: &Scenario, network: &AisleNetwork) {
+        let (lo, hi) = (scenario.drivable.aabb_min(), scenario.drivable.aabb_max());
+        let cols = ((hi.x - lo.x) / FLOOR_TILE_M).ceil().max(1.0) as usize;
+        let rows = ((hi.y - lo.y) / FLOOR_TILE_M).ceil().max(1.0) as usize;
+        let frame = Pose::new(lo.x, lo.y, 0.0);
+        let bands = (0..rows)
+            .map(|r| Some((r as f64 * FLOOR_TILE_M, (r + 1) as f64 * FLOOR_TILE_M)))
+            .collect();
+        let in_band = |g: &AisleGrid, c: DVec2| {
+            let q = Pose::new(c.x, c.y, 0.0).to_local(&g.frame);
+            let e = 1e-9;
+            (-e..=g.length_m + e).contains(&q.x) && (-e..=g.width_m + e).contains(&q.y)
+        };
+        let spaces: Vec<OrientedRect> = scenario.spaces.iter().map(space_rect).collect();
+        self.add_tiling(frame, FLOOR_TILE_M, cols, bands, |b, col| {
+            let u0 = (col as f64 - 1.0) * FLOOR_TILE_M;
+            let v0 = b as f64 * FLOOR_TILE_M;
+            let tile = boxed(&frame, u0, u0 + FLOOR_TILE_M, v0, v0 + FLOOR_TILE_M);
+            let corners = tile.corners();
+            // A square inside one band is covered by that band's cells, one inside a
+            // space by the space's box.
+            let covered = network
+                .aisles
+                .iter()
+                .any(|g| corners.iter().all(|&c| in_band(g, c)));
+            let in_space = spaces
+                .iter()
+                .any(|r| corners.iter().all(|&c| r.contains(c)));
+            (!(covered || in_space)).then(|| {
+                let row = b + 1;
+                (format!("R_F{row}_{col}"), ResourceKind::Floor { row, col })
+            })
+        });
+    }
+
+    /// Cuts `bands` x `cols` boxes along `frame`, keeping each box `name` names.
+    fn add_tiling(
+        &mut self,
+        frame: Pose,
+        col_length_m: f64,
+        cols: usize,
+        bands: Vec<Option<(f64, f64)>>,
+        mut name: impl FnMut(usize, usize) -> Option<(String, ResourceKind)>,
+    ) {
+        let mut grid = vec![vec![None; cols]; bands.len()];
         for (b, band) in bands.iter().enumerate() {
             let Some((v0, v1)) = *band else { continue };
-            for col in 1..=grid.cols {
-                let u0 = (col as f64 - 1.0) * grid.col_length_m;
-                let rect = boxed(&frame, u0, u0 + grid.col_length_m, v0, v1);
-                let (name, kind) = match b {
-                    0 => (
-                        format!("R_B_{col}"),
-                        ResourceKind::Band { above: false, col },
-                    ),
-                    4 => (
-                        format!("R_A_{col}"),
-                        ResourceKind::Band { above: true, col },
-                    ),
-                    _ => {
-                        let row = ROWS + 1 - b as u8;
-                        (format!("R_C{row}_{col}"), ResourceKind::Cell { row, col })
-                    }
+            for col in 1..=cols {
+                let Some((name, kind)) = name(b, col) else {
+                    continue;
                 };
-                cells[b][col - 1] = Some(resources.len());
-                resources.push(Resource {
+                let u0 = (col as f64 - 1.0) * col_length_m;
+                let rect = boxed(&frame, u0, u0 + col_length_m, v0, v1);
+                grid[b][col - 1] = Some(self.resources.len());
+                self.resources.push(Resource {
                     name,
                     kind,
                     polygon: rect_polygon(&rect),
@@ -158,26 +288,24 @@ impl ResourceMap {
                 });
             }
         }
+        self.tilings.push(Tiling {
+            frame,
+            col_length_m,
+            cols,
+            bands,
+            grid,
+        });
+    }
+
+    fn add_spaces(&mut self, scenario: &Scenario) {
         for s in &scenario.spaces {
-            let rect = OrientedRect {
-                center: s.center,
-                half: DVec2::new(0.5 * s.length_m, 0.5 * s.width_m),
-                axis_u: DVec2::new(s.heading_rad.cos(), s.heading_rad.sin()),
-            };
-            resources.push(Resource {
+            let rect = space_rect(s);
+            self.resources.push(Resource {
                 name: format!("R_{}", s.id),
                 kind: ResourceKind::Space(s.id.clone()),
                 polygon: rect_polygon(&rect),
                 rect,
             });
-        }
-        ResourceMap {
-            frame,
-            col_length_m: grid.col_length_m,
-            cols: grid.cols,
-            bands,
-            grid: cells,
-            resources,
         }
     }
 
@@ -197,41 +325,39 @@ impl ResourceMap {
     /// The resources whose box meets `rect`, without the resources in `exclude`.
     pub fn footprint_set(&self, rect: &OrientedRect, exclude: &BTreeSet<usize>) -> BTreeSet<usize> {
         let mut out = BTreeSet::new();
-        let local: Vec<DVec2> = rect
-            .corners()
-            .iter()
-            .map(|c| Pose::new(c.x, c.y, 0.0).to_local(&self.frame).position())
-            .collect();
-        let (u0, u1) = local
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
-                (a.0.min(p.x), a.1.max(p.x))
-            });
-        let (v0, v1) = local
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
-                (a.0.min(p.y), a.1.max(p.y))
-            });
-        let col_of =
-            |u: f64| ((u / self.col_length_m).floor().max(0.0) as usize).min(self.cols - 1);
-        let (c0, c1) = (col_of(u0), col_of(u1));
-        for (b, band) in self.bands.iter().enumerate() {
-            let Some((lo, hi)) = *band else { continue };
-            // Bands at the edges reach past the drivable area: anything beyond it is
-            // in the outer band too.
-            let lo = if b == 0 { f64::NEG_INFINITY } else { lo };
-            let hi = if b == self.bands.len() - 1 {
-                f64::INFINITY
-            } else {
-                hi
-            };
-            if v1 < lo || v0 > hi {
+        for t in &self.tilings {
+            let local: Vec<DVec2> = rect
+                .corners()
+                .iter()
+                .map(|c| Pose::new(c.x, c.y, 0.0).to_local(&t.frame).position())
+                .collect();
+            let (u0, u1) = local
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+                    (a.0.min(p.x), a.1.max(p.x))
+                });
+            let (v0, v1) = local
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+                    (a.0.min(p.y), a.1.max(p.y))
+                });
+            if t.cols == 0 || u1 < 0.0 || u0 > t.cols as f64 * t.col_length_m {
                 continue;
             }
-            for c in c0..=c1 {
-                if let Some(i) = self.grid[b][c] {
-                    if !exclude.contains(&i) && self.meets(i, rect) {
-                        out.insert(i);
+            let col_of = |u: f64| ((u / t.col_length_m).floor().max(0.0) as usize).min(t.cols - 1);
+            let (c0, c1) = (col_of(u0), col_of(u1));
+            for (b, band) in t.bands.iter().enumerate() {
+                // The exact test is the box's; the band's extent only skips the ones
+                // that cannot meet.
+                let Some((lo, hi)) = *band else { continue };
+                if v1 < lo || v0 > hi {
+                    continue;
+                }
+                for c in c0..=c1 {
+                    if let Some(i) = t.grid[b][c] {
+                        if !exclude.contains(&i) && self.meets(i, rect) {
+                            out.insert(i);
+                        }
                     }
                 }
             }

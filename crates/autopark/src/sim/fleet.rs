@@ -23,7 +23,6 @@ use crate::io::run_record::EventRecord;
 use crate::kernel::reservation::{FleetNet, Policy, RouteNet, RouteRequest};
 use crate::kernel::resources::{ResourceMap, ResourceRoute};
 use crate::kernel::routes::KernelRoutes;
-use crate::kernel::AisleGrid;
 use crate::manoeuvre::cache::{CacheSource, LazyCaches};
 use crate::model::fleet::{CarKind, CarTask};
 use crate::model::path::Gear;
@@ -181,14 +180,7 @@ impl<'a> Fleet<'a> {
         all_free.spaces.iter_mut().for_each(|s| s.occupied = false);
         all_free.cars.clear();
         let template = KernelRoutes::new(&all_free).map_err(|e| FleetError::Lot(e.to_string()))?;
-        let network = template.kernel().lot().grid();
-        let grid: AisleGrid = network.single().cloned().ok_or_else(|| {
-            FleetError::Lot(format!(
-                "many cars run in lots of one aisle; this one declares {} ([[aisles]])",
-                network.aisles.len()
-            ))
-        })?;
-        let map = ResourceMap::new(sc, &grid);
+        let map = ResourceMap::for_network(sc, template.kernel().lot().grid());
         let mut homes = BTreeSet::new();
         for c in &sc.cars {
             if let CarKind::Leave { space, .. } = &c.kind {

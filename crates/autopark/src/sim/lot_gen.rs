@@ -33,6 +33,17 @@ pub fn for_real_car(file: &mut ScenarioFile) {
     file.plant.slot_range_m = Some(5.0);
 }
 
+/// Makes every declared aisle of a garage two-way: the kernel then cuts each band for
+/// both headings (`AisleGrid::reversed`), so cars may drive it and turn into and out of
+/// it either way. A one-aisle lot declares no aisle and is left as it is (its one aisle
+/// is two-way already, driven the other way in reverse).
+pub fn two_way(file: &mut ScenarioFile) {
+    for a in &mut file.aisles {
+        a.one_way = false;
+    }
+    file.description = file.description.replace(" one-way ", " two-way ");
+}
+
 /// The garage as a scenario file (checked like any other when parsed).
 pub fn garage(spec: &GarageSpec) -> Result<ScenarioFile, GarageError> {
     spec.check()?;
