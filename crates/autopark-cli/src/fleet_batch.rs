@@ -3,7 +3,7 @@
 
 use anyhow::{Context, Result};
 use autopark::kernel::reservation::Policy;
-use autopark::sim::fleet_batch::{run_batch, MAX_FLEET_RUNS};
+use autopark::sim::fleet_batch::{run_batch, FleetLayout, MAX_FLEET_RUNS};
 use std::path::PathBuf;
 
 /// Arguments of `autopark fleet-batch`.
@@ -21,9 +21,21 @@ pub struct Args {
     /// Step by step with the banker's safety check (deadlock-free).
     #[arg(long, conflicts_with = "no_reservation")]
     banker: bool,
+    /// The lots: `aisle` (one two-way aisle of parallel spaces) or `ring` (a ring garage
+    /// of two-way aisles, perpendicular bays).
+    #[arg(long, default_value = "aisle", value_parser = parse_layout)]
+    layout: FleetLayout,
     /// Output directory.
     #[arg(long, default_value = "out/fleet-batch")]
     out: PathBuf,
+}
+
+fn parse_layout(s: &str) -> Result<FleetLayout, String> {
+    match s {
+        "aisle" => Ok(FleetLayout::Aisle),
+        "ring" => Ok(FleetLayout::Ring),
+        _ => Err(format!("`{s}` is not a fleet layout: aisle or ring")),
+    }
 }
 
 /// `autopark fleet-batch`: writes `fleet_batch.csv` (a row per run) and `summary.json`.
@@ -39,7 +51,8 @@ pub fn run(args: Args) -> Result<()> {
         Policy::Reservation
     };
     let t0 = std::time::Instant::now();
-    let (rows, summary) = run_batch(args.runs, args.seed, policy).context("fleet batch")?;
+    let (rows, summary) =
+        run_batch(args.runs, args.seed, policy, args.layout).context("fleet batch")?;
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating {}", args.out.display()))?;
     let csv_path = args.out.join("fleet_batch.csv");

@@ -3,7 +3,9 @@
 //! the spaces), and the shipped `garage-ring-fleet.toml`, ten arrivals and three
 //! departures in a ring of two-way aisles, ends with every car parked or gone, no
 //! contact (checked again here on the trajectories with every car's footprint) and no
-//! deadlock under both deadlock-free policies; with the naive policy it deadlocks.
+//! deadlock under both deadlock-free policies; with the naive policy it deadlocks. L3
+//! leaves from the second parking aisle, where hybrid A* finds no way out on its own:
+//! it goes through the kernel's cells.
 
 #[path = "common/fleet_checks.rs"]
 mod fleet_checks;
@@ -129,6 +131,8 @@ fn clean_run(policy: Policy) {
         assert_eq!(c.outcome, want, "{c:?}");
         assert_eq!((c.collisions, c.car_contacts), (0, 0), "{c:?}");
     }
+    let l3 = r.cars.iter().find(|c| c.id == "L3").expect("L3");
+    assert_eq!(l3.space.as_deref(), Some("R3S9"));
     // Cars go up the west aisle and into both parking aisles through the junctions.
     let aisles: BTreeSet<&str> = r
         .cars

@@ -490,9 +490,14 @@ impl<'a> Fleet<'a> {
                 &occupied,
                 seed,
             ),
-            CarKind::Leave { space, exit } => {
-                super::fleet_plan::plan_departure(self.sc, &world, self.caches, &space, exit)
-            }
+            CarKind::Leave { space, exit } => super::fleet_plan::plan_departure(
+                &self.template,
+                self.sc,
+                &world,
+                self.caches,
+                &space,
+                exit,
+            ),
         };
         let planned = match planned {
             Ok(p) => p,

@@ -1,7 +1,9 @@
-//! Seeded random fleet lots and their batch (issue #15, "Many cars"): one straight
-//! two-way aisle 6 m wide with a row of parallel spaces on each side (4, 8, 12 or 20 a
-//! row: 8 to 40 spaces), a share of them taken, 2 to 10 cars of which some leave their
-//! space and the others arrive at the west gate, all within 60 s. Each run's draw comes
+//! Seeded random fleet lots and their batch (issue #15, "Many cars"), in one of two
+//! layouts ([`FleetLayout`]): one straight two-way aisle 6 m wide with a row of parallel
+//! spaces on each side (4, 8, 12 or 20 a row: 8 to 40 spaces), or a ring garage of
+//! two-way aisles with perpendicular bays ([`RING_SIZES`]: 24 to 60 spaces); a share of
+//! the spaces taken, 2 to 10 cars of which some leave their space and the others arrive
+//! at the gate, all within 60 s. Each run's draw comes
 //! from its own generator seeded by `(batch seed, run index)`, so the results do not
 //! depend on threads or order. Reported: cars parked per hour, waiting p50/p95,
 //! deadlocks and contacts.
@@ -25,10 +27,23 @@ use serde::{Deserialize, Serialize};
 pub const ROW_SIZES: [usize; 4] = [4, 8, 12, 20];
 /// Most runs of one batch (as `autopark batch`).
 pub const MAX_FLEET_RUNS: usize = 10_000_000;
-/// The gate where arriving cars enter.
+/// (rows, spaces a row) of the generated ring garages: two or three parking aisles.
+pub const RING_SIZES: [(usize, usize); 3] = [(4, 6), (4, 10), (6, 8)];
+/// The gate where arriving cars enter the one-aisle lots (the lot's start).
 pub const GATE: Pose = Pose::new(-6.0, 4.0, 0.0);
 /// Where leaving cars leave (heading west).
 pub const EXIT: Pose = Pose::new(-3.0, 7.0, std::f64::consts::PI);
+
+/// Which lots a batch draws from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FleetLayout {
+    /// One straight two-way aisle, parallel spaces on both sides ([`lot`]).
+    #[default]
+    Aisle,
+    /// A ring garage of two-way aisles, perpendicular bays ([`ring_lot`]).
+    Ring,
+}
 
 /// One run of a fleet batch.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -64,6 +79,9 @@ pub struct FleetRow {
 pub struct FleetSummary {
     /// Runs.
     pub runs: usize,
+    /// The lots drawn from.
+    #[serde(default)]
+    pub layout: FleetLayout,
     /// The policy.
     pub policy: Policy,
     /// Cars over all runs.
@@ -113,6 +131,52 @@ pub fn lot(per_row: usize) -> Result<Scenario, crate::model::scenario::ScenarioE
     crate::io::scenario_toml::parse(&t, &format!("fleet-lot-{}", 2 * per_row))
 }
 
+/// A ring garage of `rows` rows of `per_row` perpendicular bays, every aisle two-way,
+/// set up as the shipped `garage-ring-fleet.toml` is (`lot-gen --two-way --real-car`),
+/// none taken; its gate is its start, the foot of the west aisle heading north.
+pub fn ring_lot(rows: usize, per_row: usize) -> Result<Scenario, FleetError> {
+    use crate::sim::lot_gen::{for_real_car, garage, two_way, GarageSpec};
+    let spec = GarageSpec {
+        rows,
+        spaces_per_row: per_row,
+        kind: crate::model::space::SpaceKind::Perpendicular,
+        occupancy: 0.0,
+        ..GarageSpec::default()
+    };
+    let lot_error = |e: String| FleetError::Lot(e);
+    let mut file = garage(&spec).map_err(|e| lot_error(e.to_string()))?;
+    two_way(&mut file);
+    for_real_car(&mut file);
+    file.controller.max_time_s = 600.0;
+    let name = format!("fleet-ring-{rows}x{per_row}");
+    let text = crate::io::scenario_toml::to_text(&file).map_err(|e| lot_error(e.to_string()))?;
+    crate::io::scenario_toml::parse(&text, &name).map_err(|e| lot_error(e.to_string()))
+}
+
+/// The lots of a layout, none taken.
+pub fn lots(layout: FleetLayout) -> Result<Vec<Scenario>, FleetError> {
+    match layout {
+        FleetLayout::Aisle => ROW_SIZES
+            .iter()
+            .map(|&n| lot(n).map_err(|e| FleetError::Lot(e.to_string())))
+            .collect(),
+        FleetLayout::Ring => RING_SIZES.iter().map(|&(r, n)| ring_lot(r, n)).collect(),
+    }
+}
+
+/// Where a lot's leaving cars leave: [`EXIT`], west of the one-aisle lots; in a ring
+/// garage down the two-way west aisle, beside the gate, heading south.
+pub fn exit_of(lot: &Scenario) -> Pose {
+    if lot.aisles.is_empty() {
+        return EXIT;
+    }
+    Pose::new(
+        lot.start.x - 1.5,
+        lot.start.y - 1.2,
+        -std::f64::consts::FRAC_PI_2,
+    )
+}
+
 /// The caches of a generated lot: every other space taken.
 pub fn lot_caches(base: &Scenario) -> Vec<SpaceCache> {
     let mut full = base.clone();
@@ -152,14 +216,19 @@ pub fn variation(lots: &[Scenario], seed: u64, index: usize) -> (usize, Scenario
         cars.push(CarTask {
             id: format!("L{}", k + 1),
             arrive_s: rng.random_range(0.0..60.0),
-            kind: CarKind::Leave { space, exit: EXIT },
+            kind: CarKind::Leave {
+                space,
+                exit: exit_of(&lots[which]),
+            },
         });
     }
     for k in 0..n_park {
         cars.push(CarTask {
             id: format!("A{}", k + 1),
             arrive_s: rng.random_range(0.0..60.0),
-            kind: CarKind::Park { start: GATE },
+            kind: CarKind::Park {
+                start: lots[which].start,
+            },
         });
     }
     sc.name = format!("fleet-batch-{index}");
@@ -167,17 +236,16 @@ pub fn variation(lots: &[Scenario], seed: u64, index: usize) -> (usize, Scenario
     (which, sc)
 }
 
-/// Runs `runs` seeded variations in parallel with `policy`; rows in index order.
+/// Runs `runs` seeded variations of `layout`'s lots in parallel with `policy`; rows in
+/// index order.
 pub fn run_batch(
     runs: usize,
     seed: u64,
     policy: Policy,
+    layout: FleetLayout,
 ) -> Result<(Vec<FleetRow>, FleetSummary), FleetError> {
     use rayon::prelude::*;
-    let lots: Vec<Scenario> = ROW_SIZES
-        .iter()
-        .map(|&n| lot(n).map_err(|e| FleetError::Lot(e.to_string())))
-        .collect::<Result<_, _>>()?;
+    let lots = lots(layout)?;
     let caches: Vec<Vec<SpaceCache>> = lots.iter().map(lot_caches).collect();
     let results: Vec<Result<(FleetRow, FleetRecord), FleetError>> = (0..runs.min(MAX_FLEET_RUNS))
         .into_par_iter()
@@ -196,7 +264,9 @@ pub fn run_batch(
         rows.push(row);
         records.push(rec);
     }
-    Ok((rows.clone(), summarise(&rows, &records, policy)))
+    let mut summary = summarise(&rows, &records, policy);
+    summary.layout = layout;
+    Ok((rows, summary))
 }
 
 fn row(index: usize, sc: &Scenario, r: &FleetRecord) -> FleetRow {
@@ -240,6 +310,7 @@ fn summarise(rows: &[FleetRow], records: &[FleetRecord], policy: Policy) -> Flee
     let span_h: f64 = rows.iter().map(|r| r.span_s).sum::<f64>() / 3600.0;
     FleetSummary {
         runs: rows.len(),
+        layout: FleetLayout::default(),
         policy,
         cars: rows.iter().map(|r| r.cars).sum(),
         parked,
