@@ -35,7 +35,9 @@ pub struct Args {
     /// and how many generations ran depends on the machine).
     #[arg(long)]
     time_limit_s: Option<f64>,
-    /// Output directory: plan.json, history.csv, plan.png, convergence.png.
+    /// Output directory: plan.json, history.csv, trajectory.csv (the plan timed under the
+    /// scenario's `[limits]`: t, x, y, theta, v, phi, a, omega, gear), plan.png,
+    /// convergence.png.
     #[arg(long, default_value = "out/plan")]
     out: PathBuf,
 }
@@ -111,6 +113,14 @@ pub fn run(args: Args) -> Result<()> {
     std::fs::write(&json, serde_json::to_string_pretty(&file)?)
         .with_context(|| format!("writing {}", json.display()))?;
     write_history(&args.out.join("history.csv"), &plan.history)?;
+    // The plan as a trajectory: timed (and smoothed) under the scenario's `[limits]`.
+    let timing = autopark::planning::timed_path::TimingOptions {
+        limits: sc.limits,
+        ..Default::default()
+    };
+    let (timed, geometry) =
+        autopark::planning::timed_path::timed(&plan.path, &started.world, &sc.vehicle, &timing);
+    crate::tpcap::write_trajectory_csv(&args.out.join("trajectory.csv"), &timed, |p| p)?;
     draw_plan(&args.out.join("plan.png"), &sc, plan)?;
     draw_convergence(
         &args.out.join("convergence.png"),
@@ -130,6 +140,34 @@ pub fn run(args: Args) -> Result<()> {
     println!("gear runs    {}", plan.objectives.gear_changes);
     println!("sum |phi|    {:.3} rad", plan.objectives.steer_sum_rad);
     println!("fitness      {:.4}", plan.fitness);
+    let (v, a, phi, omega) = timed.peaks();
+    let l = &sc.limits;
+    println!(
+        "trajectory   {:.2} s under [limits] v {:.3} m/s, a {:.3} m/s^2, phi {:.3} rad, omega {:.3} rad/s; peaks v {v:.3}, a {a:.3}, phi {phi:.3}, omega {omega:.3}; {} of {} runs smoothed",
+        timed.duration_s(),
+        l.v_mps,
+        l.a_mps2,
+        l.phi_rad,
+        l.omega_rad_s,
+        geometry.runs_smoothed,
+        plan.path.segments.len()
+    );
+    for why in &geometry.runs_as_searched {
+        println!("             as searched: {why}");
+    }
+    for (what, peak, limit) in [
+        ("v", v, l.v_mps),
+        ("a", a, l.a_mps2),
+        ("phi", phi, l.phi_rad),
+        ("omega", omega, l.omega_rad_s),
+    ] {
+        if peak > 1.01 * limit {
+            println!(
+                "over limit   {what} {peak:.3} > {limit} ({:.1} % over)",
+                100.0 * (peak / limit - 1.0)
+            );
+        }
+    }
     if plan.history.len() < cfg.generations {
         println!(
             "stopped      by --time-limit-s after {} of {} generations",
@@ -142,7 +180,7 @@ pub fn run(args: Args) -> Result<()> {
         "time         {t_plan:.1} ms (kernel routes, {computed} manoeuvre caches computed and {moved} moved, GA)"
     );
     println!(
-        "wrote        {}/plan.json, history.csv, plan.png, convergence.png",
+        "wrote        {}/plan.json, history.csv, trajectory.csv, plan.png, convergence.png",
         args.out.display()
     );
     Ok(())

@@ -110,26 +110,9 @@ fn write_outputs(
     std::fs::write(&json, serde_json::to_string_pretty(&s.record)?)
         .with_context(|| format!("writing {}", json.display()))?;
 
-    let traj = out.join("trajectory.csv");
-    let mut w =
-        csv::Writer::from_path(&traj).with_context(|| format!("writing {}", traj.display()))?;
-    w.write_record(["t", "x", "y", "theta", "v", "phi", "a", "omega", "gear"])?;
-    for r in &s.planned.trajectory.points {
-        let p = s.planned.local.to_case(r.pose());
-        w.write_record([
-            format!("{:.6}", r.t_s),
-            format!("{:.6}", p.x),
-            format!("{:.6}", p.y),
-            format!("{:.6}", r.theta_rad),
-            format!("{:.6}", r.v_mps),
-            format!("{:.6}", r.steer_rad),
-            format!("{:.6}", r.accel_mps2),
-            format!("{:.6}", r.steer_rate_rad_s),
-            r.gear.to_string(),
-        ])?;
-    }
-    w.flush()
-        .with_context(|| format!("writing {}", traj.display()))?;
+    write_trajectory_csv(&out.join("trajectory.csv"), &s.planned.trajectory, |p| {
+        s.planned.local.to_case(p)
+    })?;
 
     let sol = out.join("solution.csv");
     let file = std::fs::File::create(&sol).with_context(|| format!("writing {}", sol.display()))?;
@@ -216,4 +199,32 @@ fn print_summary(s: &Solved, out: &Path) {
         s.planned.local.origin[0],
         s.planned.local.origin[1]
     );
+}
+
+/// Writes a timed trajectory as `trajectory.csv` (`t,x,y,theta,v,phi,a,omega,gear`), the
+/// positions through `frame` (the case's frame for TPCAP, the world's for a lot).
+pub fn write_trajectory_csv(
+    file: &Path,
+    trajectory: &autopark::planning::trajectory::Trajectory,
+    frame: impl Fn(autopark::model::vehicle::Pose) -> autopark::model::vehicle::Pose,
+) -> Result<()> {
+    let mut w =
+        csv::Writer::from_path(file).with_context(|| format!("writing {}", file.display()))?;
+    w.write_record(["t", "x", "y", "theta", "v", "phi", "a", "omega", "gear"])?;
+    for r in &trajectory.points {
+        let p = frame(r.pose());
+        w.write_record([
+            format!("{:.6}", r.t_s),
+            format!("{:.6}", p.x),
+            format!("{:.6}", p.y),
+            format!("{:.6}", r.theta_rad),
+            format!("{:.6}", r.v_mps),
+            format!("{:.6}", r.steer_rad),
+            format!("{:.6}", r.accel_mps2),
+            format!("{:.6}", r.steer_rate_rad_s),
+            r.gear.to_string(),
+        ])?;
+    }
+    w.flush()
+        .with_context(|| format!("writing {}", file.display()))
 }

@@ -143,3 +143,47 @@ fn bad_arguments_name_the_argument() {
         "no/such.toml",
     );
 }
+
+/// `plan` writes the plan timed under the scenario's `[limits]` as `trajectory.csv`:
+/// rows from rest to rest, time increasing, every bound kept within 1 %; a slower
+/// `v_mps` gives a longer trajectory that keeps it.
+#[test]
+fn plan_writes_the_timed_trajectory_under_the_scenario_limits() {
+    let run = |extra: &str, name: &str| {
+        let out = tmp(name);
+        let text = std::fs::read_to_string(repo(SCENARIO)).unwrap() + extra;
+        let file = out.join("s.toml");
+        std::fs::create_dir_all(&out).unwrap();
+        std::fs::write(&file, text).unwrap();
+        let o = autopark(&[
+            "plan",
+            file.to_str().unwrap(),
+            "--population",
+            "8",
+            "--generations",
+            "4",
+            "--seed",
+            "3",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let csv = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+        let mut lines = csv.lines();
+        assert_eq!(lines.next(), Some("t,x,y,theta,v,phi,a,omega,gear"));
+        let rows: Vec<Vec<f64>> = lines
+            .map(|l| l.split(',').take(8).map(|x| x.parse().unwrap()).collect())
+            .collect();
+        assert!(rows.len() > 20);
+        assert!(rows.windows(2).all(|w| w[1][0] > w[0][0]), "time increases");
+        assert_eq!(rows[0][4], 0.0);
+        assert_eq!(rows.last().unwrap()[4], 0.0);
+        let peak = |k: usize| rows.iter().map(|r| r[k].abs()).fold(0.0, f64::max);
+        (rows.last().unwrap()[0], peak(4), peak(6), peak(7))
+    };
+    let (t_fast, v_fast, a_fast, w_fast) = run("", "cli_plan_timed");
+    assert!(v_fast <= 2.5 * 1.01 && a_fast <= 1.01 && w_fast <= 0.5 * 1.01);
+    let (t_slow, v_slow, _, _) = run("\n[limits]\nv_mps = 0.5\n", "cli_plan_timed_slow");
+    assert!(v_slow <= 0.5 * 1.01, "{v_slow}");
+    assert!(t_slow > t_fast, "{t_slow} vs {t_fast}");
+}

@@ -223,3 +223,40 @@ fn forward_entry_is_only_for_bays() {
     ));
     assert!(e.to_string().contains("line"), "{e}");
 }
+
+/// The `[limits]` table: each bound finite and positive, the steering below a quarter
+/// turn, unknown keys refused with their line; missing bounds take TPCAP's, and the
+/// steering the car's own lock.
+#[test]
+fn limits_table() {
+    invalid(
+        &with("[limits]\nv_mps = -1.0"),
+        "limits.v_mps",
+        "finite and > 0",
+    );
+    invalid(
+        &with("[limits]\nomega_rad_s = nan"),
+        "limits.omega_rad_s",
+        "finite and > 0",
+    );
+    invalid(
+        &with("[limits]\nphi_rad = 2.0"),
+        "limits.phi_rad",
+        "below pi/2",
+    );
+    match err(&with("[limits]\njerk = 1.0")) {
+        ScenarioError::Parse { message, .. } => {
+            assert!(
+                message.contains("jerk") && message.contains("line"),
+                "{message}"
+            );
+        }
+        other => panic!("expected a parse error, got {other}"),
+    }
+    let sc = autopark::io::scenario_toml::parse(&with("[limits]\nv_mps = 1.5"), "ok.toml").unwrap();
+    assert_eq!(sc.limits.v_mps, 1.5);
+    assert_eq!((sc.limits.a_mps2, sc.limits.omega_rad_s), (1.0, 0.5));
+    assert_eq!(sc.limits.phi_rad, sc.vehicle.phi_max_rad);
+    let plain = autopark::io::scenario_toml::parse(BASE, "ok.toml").unwrap();
+    assert_eq!(plain.limits.v_mps, 2.5);
+}

@@ -179,6 +179,42 @@ pub struct ScenarioFile {
     /// aisle lies between its rows of spaces.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub aisles: Vec<crate::io::aisle_table::AisleFile>,
+    /// Motion limits of the plan's timed trajectory ([`LimitsFile`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limits: Option<LimitsFile>,
+}
+
+/// The `[limits]` table: each bound optional. `v_mps`, `a_mps2` and `omega_rad_s`
+/// default to TPCAP's (2.5 m/s, 1 m/s^2, 0.5 rad/s); `phi_rad` to the scenario car's
+/// own lock (after the curvature reserve), which is what its paths are planned with.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LimitsFile {
+    /// |v|, m/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub v_mps: Option<f64>,
+    /// |a|, m/s^2.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub a_mps2: Option<f64>,
+    /// |phi|, rad.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phi_rad: Option<f64>,
+    /// |omega|, rad/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub omega_rad_s: Option<f64>,
+}
+
+impl LimitsFile {
+    /// The limits, missing bounds filled in for a car that steers to `phi_max_rad`.
+    pub fn resolve(&self, phi_max_rad: f64) -> crate::model::limits::Limits {
+        let d = crate::model::limits::Limits::default();
+        crate::model::limits::Limits {
+            v_mps: self.v_mps.unwrap_or(d.v_mps),
+            a_mps2: self.a_mps2.unwrap_or(d.a_mps2),
+            phi_rad: self.phi_rad.unwrap_or(phi_max_rad),
+            omega_rad_s: self.omega_rad_s.unwrap_or(d.omega_rad_s),
+        }
+    }
 }
 
 /// Parses and checks scenario text; `file` names it in errors.
@@ -229,6 +265,10 @@ pub fn check(raw: ScenarioFile, file: &str) -> Result<Scenario, ScenarioError> {
         .plant
         .resolve()
         .map_err(|(field, value, rule)| c.bad(format!("plant.{field}"), value, &rule))?;
+    let limits = raw.limits.unwrap_or_default().resolve(vehicle.phi_max_rad);
+    limits
+        .check()
+        .map_err(|e| c.bad(format!("limits.{}", e.field), e.value.to_string(), e.rule))?;
     let mut scenario = Scenario {
         lot: raw.lot.unwrap_or_else(|| raw.name.clone()),
         name: raw.name,
@@ -246,6 +286,7 @@ pub fn check(raw: ScenarioFile, file: &str) -> Result<Scenario, ScenarioError> {
         events,
         cars: Vec::new(),
         aisles,
+        limits,
     };
     let slack = scenario
         .checker(&scenario.world())

@@ -112,6 +112,10 @@ pub struct Scenario {
     /// one aisle the kernel takes from its rows of spaces.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub aisles: Vec<crate::model::aisle::Aisle>,
+    /// The motion limits a timed trajectory of the plan keeps (the `[limits]` table,
+    /// `io::scenario_toml::LimitsFile`): `autopark plan` times its path under them.
+    #[serde(default)]
+    pub limits: crate::model::limits::Limits,
 }
 
 impl Scenario {

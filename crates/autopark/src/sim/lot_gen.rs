@@ -96,6 +96,7 @@ pub fn garage(spec: &GarageSpec) -> Result<ScenarioFile, GarageError> {
         )
         .to_lowercase(),
         lot: None,
+        limits: None,
         description: format!(
             "Generated: {} row(s) of {} {:?} spaces along a {} m aisle, {:.0} % taken (seed {})",
             spec.rows,

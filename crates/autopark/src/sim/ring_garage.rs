@@ -136,5 +136,6 @@ pub(crate) fn ring(spec: &GarageSpec, row: &RowLayout) -> ScenarioFile {
         cars: Vec::new(),
         aisles,
         lot: None,
+        limits: None,
     }
 }
