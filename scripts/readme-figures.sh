@@ -121,7 +121,7 @@ for sc in garage-swap garage-rush-hour garage-ring-fleet; do
       "autopark run scenarios/$sc.toml $flag"
   done
 done
-echo "  (the 1000-run fleet batches: autopark fleet-batch --runs 1000 --seed 1 [--banker];"
+echo "  (the 1000-run fleet batches: autopark fleet-batch --runs 1000 --seed 1 [--banker] [--layout ring];"
 echo "   garage sizes: scripts/garage-scale.sh)"
 
 echo

@@ -10,24 +10,17 @@
 #[path = "common/fleet_checks.rs"]
 mod fleet_checks;
 
-use autopark::io::fleet_record::{CarOutcome, FleetRecord};
+use autopark::io::fleet_record::CarOutcome;
 use autopark::kernel::reservation::Policy;
 use autopark::kernel::resources::{ResourceKind, ResourceMap, FLOOR_TILE_M};
 use autopark::kernel::routes::KernelRoutes;
 use autopark::model::scenario::Scenario;
 use autopark::model::vehicle::Pose;
-use autopark::sim::fleet::{simulate_fleet, FleetOptions};
 use glam::DVec2;
 use std::collections::BTreeSet;
 
 fn garage() -> Scenario {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../scenarios/garage-ring-fleet.toml");
-    autopark::io::scenario_toml::parse(
-        &std::fs::read_to_string(&path).expect("readable scenario file"),
-        &path.display().to_string(),
-    )
-    .expect("shipped scenario")
+    fleet_checks::shipped("garage-ring-fleet")
 }
 
 /// The map the fleet cuts: from the lot with every space free.
@@ -37,12 +30,6 @@ fn map_of(sc: &Scenario) -> ResourceMap {
     free.cars.clear();
     let kernel = KernelRoutes::new(&free).expect("kernel");
     ResourceMap::for_network(sc, kernel.kernel().lot().grid())
-}
-
-fn run(sc: &Scenario, policy: Policy) -> FleetRecord {
-    let mut opts = FleetOptions::from_scenario(sc);
-    opts.policy = policy;
-    simulate_fleet(sc, &opts).expect("fleet run")
 }
 
 #[test]
@@ -118,7 +105,7 @@ fn the_resources_cover_the_garage_and_cut_each_band_once() {
 
 fn clean_run(policy: Policy) {
     let sc = garage();
-    let r = run(&sc, policy);
+    let r = fleet_checks::run(&sc, policy);
     assert_eq!((r.deadlocks, r.collisions), (0, 0), "{policy:?}");
     assert!(r.all_done, "{policy:?}: {:#?}", r.cars);
     assert_eq!(r.cars.len(), 13);
@@ -170,7 +157,7 @@ fn banker_parks_and_leaves_every_car_of_the_garage() {
 #[test]
 fn naive_policy_deadlocks_in_the_garage() {
     let sc = garage();
-    let r = run(&sc, Policy::Naive);
+    let r = fleet_checks::run(&sc, Policy::Naive);
     assert!(r.deadlocks > 0 || r.collisions > 0, "{:#?}", r.cars);
     assert!(!r.all_done);
 }

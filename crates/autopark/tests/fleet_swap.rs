@@ -7,27 +7,14 @@
 #[path = "common/fleet_checks.rs"]
 mod fleet_checks;
 
-use autopark::io::fleet_record::{CarOutcome, FleetRecord};
+use autopark::io::fleet_record::CarOutcome;
 use autopark::kernel::reservation::Policy;
 use autopark::kernel::resources::ResourceMap;
 use autopark::kernel::routes::KernelRoutes;
 use autopark::model::scenario::Scenario;
-use autopark::sim::fleet::{simulate_fleet, FleetOptions};
 
 fn swap() -> Scenario {
-    let path =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/garage-swap.toml");
-    autopark::io::scenario_toml::parse(
-        &std::fs::read_to_string(&path).expect("readable scenario file"),
-        &path.display().to_string(),
-    )
-    .expect("shipped scenario")
-}
-
-fn run(sc: &Scenario, policy: Policy) -> FleetRecord {
-    let mut opts = FleetOptions::from_scenario(sc);
-    opts.policy = policy;
-    simulate_fleet(sc, &opts).expect("fleet run")
+    fleet_checks::shipped("garage-swap")
 }
 
 #[test]
@@ -42,7 +29,7 @@ fn banker_parks_and_leaves_every_car_without_contact_or_deadlock() {
 
 fn clean_run(policy: Policy) {
     let sc = swap();
-    let r = run(&sc, policy);
+    let r = fleet_checks::run(&sc, policy);
     assert_eq!(r.deadlocks, 0);
     assert_eq!(r.collisions, 0);
     assert!(r.all_done, "{:#?}", r.cars);
@@ -79,7 +66,7 @@ fn every_moving_footprint_lies_in_resources_its_car_alone_holds() {
 
 fn footprints_in_held_resources(policy: Policy) {
     let sc = swap();
-    let r = run(&sc, policy);
+    let r = fleet_checks::run(&sc, policy);
     let mut free = sc.clone();
     free.spaces.iter_mut().for_each(|s| s.occupied = false);
     free.cars.clear();
@@ -92,7 +79,7 @@ fn footprints_in_held_resources(policy: Policy) {
 #[test]
 fn naive_policy_deadlocks_head_on() {
     let sc = swap();
-    let r = run(&sc, Policy::Naive);
+    let r = fleet_checks::run(&sc, Policy::Naive);
     assert!(
         r.deadlocks >= 1 || r.collisions > 0,
         "the naive policy neither deadlocked nor collided"
@@ -112,8 +99,8 @@ fn naive_policy_deadlocks_head_on() {
 #[test]
 fn the_banker_lets_cars_in_earlier_than_whole_route_reservation() {
     let sc = swap();
-    let whole = run(&sc, Policy::Reservation);
-    let banker = run(&sc, Policy::Banker);
+    let whole = fleet_checks::run(&sc, Policy::Reservation);
+    let banker = fleet_checks::run(&sc, Policy::Banker);
     assert!(
         banker.end_s < whole.end_s,
         "{} vs {}",
@@ -126,8 +113,8 @@ fn the_banker_lets_cars_in_earlier_than_whole_route_reservation() {
 #[test]
 fn same_seed_same_record() {
     let sc = swap();
-    let mut a = run(&sc, Policy::Reservation);
-    let mut b = run(&sc, Policy::Reservation);
+    let mut a = fleet_checks::run(&sc, Policy::Reservation);
+    let mut b = fleet_checks::run(&sc, Policy::Reservation);
     a.wall_ms = 0.0;
     b.wall_ms = 0.0;
     assert_eq!(a, b);
@@ -136,7 +123,7 @@ fn same_seed_same_record() {
 #[test]
 fn a_waiting_car_is_granted_at_the_first_step_its_whole_route_is_free() {
     let sc = swap();
-    let r = run(&sc, Policy::Reservation);
+    let r = fleet_checks::run(&sc, Policy::Reservation);
     let dt = sc.controller.dt_s;
     // L1 sets off at 0 s while A, first served, drives in: L1 waits in S2 until A has
     // given back every resource of L1's route.

@@ -8,7 +8,26 @@ use autopark::kernel::resources::ResourceMap;
 use autopark::model::fleet::CarKind;
 use autopark::model::scenario::Scenario;
 use autopark::model::vehicle::Pose;
+use autopark::sim::fleet::{simulate_fleet, FleetOptions};
 use std::collections::{BTreeMap, BTreeSet};
+
+/// A shipped scenario (`scenarios/NAME.toml`), parsed and checked.
+pub fn shipped(name: &str) -> Scenario {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join(format!("../../scenarios/{name}.toml"));
+    autopark::io::scenario_toml::parse(
+        &std::fs::read_to_string(&path).expect("readable scenario file"),
+        &path.display().to_string(),
+    )
+    .expect("shipped scenario")
+}
+
+/// The fleet run of `sc` under `policy`.
+pub fn run(sc: &Scenario, policy: autopark::kernel::reservation::Policy) -> FleetRecord {
+    let mut opts = FleetOptions::from_scenario(sc);
+    opts.policy = policy;
+    simulate_fleet(sc, &opts).expect("fleet run")
+}
 
 /// Where every car stands at time `t` (moving, parked in the lot, waiting in its space),
 /// read from the record alone.
