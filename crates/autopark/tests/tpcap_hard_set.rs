@@ -12,10 +12,13 @@ use autopark::sim::tpcap_gen::hard_case;
 use autopark::sim::tpcap_score::score;
 use rayon::prelude::*;
 
+/// A case's name and its outcome: (clean, collision frames, execution s), or why not.
+type CaseResult = (String, Result<(bool, usize, f64), String>);
+
 #[test]
 fn at_least_95_percent_of_the_hard_set_parks_cleanly() {
     let car = tpcap_vehicle();
-    let results: Vec<(String, Result<(bool, usize, f64), String>)> = (0..200u64)
+    let results: Vec<CaseResult> = (0..200u64)
         .into_par_iter()
         .map(|i| {
             let h = hard_case(&car, 1, i);
