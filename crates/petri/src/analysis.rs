@@ -16,19 +16,18 @@ impl ReachabilityGraph {
     /// marking listed is a real reachable deadlock; `exact` (the list is all of
     /// them) requires a complete graph.
     pub fn deadlocks(&self, net: &Net) -> Finding<Vec<usize>> {
-        let value = self
-            .markings()
-            .iter()
-            .enumerate()
-            .filter(|(i, m)| {
-                if self.is_expanded(*i) {
-                    self.successors(*i).is_empty()
-                } else {
-                    net.enabled(m).map(|e| e.is_empty()).unwrap_or(false)
-                }
-            })
-            .map(|(i, _)| i)
-            .collect();
+        let mut value = Vec::new();
+        self.for_each_marking(|i, m| {
+            let dead = if self.is_expanded(i) {
+                self.successors(i).is_empty()
+            } else {
+                net.enabled(m).map(|e| e.is_empty()).unwrap_or(false)
+            };
+            if dead {
+                value.push(i);
+            }
+            true
+        });
         Finding {
             value,
             exact: self.is_complete(),
@@ -38,13 +37,16 @@ impl ReachabilityGraph {
     /// The bound of each place: the most tokens it holds in any marking found.
     /// Over a truncated graph these are lower bounds (`exact` false).
     pub fn place_bounds(&self) -> Finding<Vec<u32>> {
-        let places = self.markings().first().map(|m| m.len()).unwrap_or(0);
-        let mut bounds = vec![0u32; places];
-        for m in self.markings() {
+        let mut bounds: Vec<u32> = Vec::new();
+        self.for_each_marking(|i, m| {
+            if i == 0 {
+                bounds = m.as_slice().to_vec();
+            }
             for (b, &n) in bounds.iter_mut().zip(m.as_slice()) {
                 *b = (*b).max(n);
             }
-        }
+            true
+        });
         Finding {
             value: bounds,
             exact: self.is_complete(),
@@ -76,7 +78,7 @@ impl ReachabilityGraph {
                 *s = true;
             }
         }
-        for (i, m) in self.markings().iter().enumerate() {
+        self.for_each_marking(|i, m| {
             if !self.is_expanded(i) {
                 for t in net.enabled(m).unwrap_or_default() {
                     if let Some(s) = seen.get_mut(t.index()) {
@@ -84,7 +86,8 @@ impl ReachabilityGraph {
                     }
                 }
             }
-        }
+            true
+        });
         let value = net
             .transitions()
             .filter(|(t, _)| !seen.get(t.index()).copied().unwrap_or(false))

@@ -2,7 +2,9 @@
 
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
+use std::sync::OnceLock;
 
+use serde::ser::SerializeStruct;
 use serde::{Deserialize, Serialize};
 
 use crate::error::SearchError;
@@ -32,38 +34,128 @@ pub struct Edge {
 /// [`truncated_at`](Self::truncated_at) gives the bound. The markings
 /// `0..expanded_count()` then have all their successors; the others have none
 /// recorded.
-#[derive(Debug, Clone, Serialize)]
+///
+/// **Storage.** Each marking is kept as its difference from M0: the places where it
+/// differs, with their tokens. A net of many places whose markings differ in a few
+/// (a lot's: one car token moving among thousands of places, each space's `Free`
+/// token marked in every marking) then costs memory linear in the markings, not in
+/// markings x places, and the search touches only what changed: the transitions
+/// tried at a marking are those enabled at M0 and the consumers of the places that
+/// changed. [`tokens`](Self::tokens) reads one place of one marking; the
+/// [`markings`](Self::markings) as whole vectors are built on first use.
+#[derive(Debug, Clone)]
 pub struct ReachabilityGraph {
-    markings: Vec<Marking>,
+    m0: Vec<u32>,
+    /// Marking `i` differs from M0 at `diff[diff_start[i]..diff_start[i + 1]]`:
+    /// `(place, tokens)`, sorted by place.
+    diff: Vec<(u32, u32)>,
+    diff_start: Vec<usize>,
+    /// The markings as whole vectors, built by [`markings`](Self::markings).
+    dense: OnceLock<Vec<Marking>>,
     edges: Vec<Edge>,
     /// `out_start[i]..out_start[i + 1]` are the edges of marking `i` (expanded ones).
-    #[serde(skip)]
     out_start: Vec<usize>,
     parent: Vec<Option<(usize, TransitionId)>>,
     depth: Vec<usize>,
     expanded: usize,
     truncated_at: Option<usize>,
     transition_count: usize,
-    /// Markings by the hash of their tokens: the newest marking with that hash, older
-    /// ones chained through `same_hash`. The tokens are stored once, in `markings`: a
-    /// map keyed by the token vectors would hold a second copy of every marking, which
-    /// for a net of many places (a garage's) is most of the graph's memory.
-    #[serde(skip)]
+    /// Markings by the hash of their difference from M0: the newest marking with that
+    /// hash, older ones chained through `same_hash` (the differences are stored once).
     index: HashMap<u64, usize, BuildHasherDefault<FxHasher>>,
     /// Per marking, the next older marking with the same hash (`usize::MAX`: none).
-    #[serde(skip)]
     same_hash: Vec<usize>,
 }
 
-/// The hash of a token vector (two tokens per word, then the length).
-fn token_hash(tokens: &[u32]) -> u64 {
-    let mut h = FxHasher::default();
-    for pair in tokens.chunks(2) {
-        let hi = pair.get(1).copied().unwrap_or(0);
-        h.add(u64::from(pair[0]) | (u64::from(hi) << 32));
+/// Serialised as it always was: the markings as whole token vectors, then the edges,
+/// parents, depths and the counts.
+impl Serialize for ReachabilityGraph {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut st = serializer.serialize_struct("ReachabilityGraph", 7)?;
+        st.serialize_field("markings", self.markings())?;
+        st.serialize_field("edges", &self.edges)?;
+        st.serialize_field("parent", &self.parent)?;
+        st.serialize_field("depth", &self.depth)?;
+        st.serialize_field("expanded", &self.expanded)?;
+        st.serialize_field("truncated_at", &self.truncated_at)?;
+        st.serialize_field("transition_count", &self.transition_count)?;
+        st.end()
     }
-    h.add(tokens.len() as u64);
+}
+
+/// The hash of a difference from M0 (one `(place, tokens)` per word, then the length).
+fn diff_hash(diff: &[(u32, u32)]) -> u64 {
+    let mut h = FxHasher::default();
+    for &(p, n) in diff {
+        h.add(u64::from(p) | (u64::from(n) << 32));
+    }
+    h.add(diff.len() as u64);
     h.finish()
+}
+
+/// The difference from `m0` of the marking `current` (whose difference is `base`)
+/// after firing `t`: `base` with the places `t` touches set to their new counts,
+/// those equal to M0 dropped, sorted by place.
+fn diff_after(
+    m0: &[u32],
+    current: &[u32],
+    base: &[(u32, u32)],
+    t: &crate::net::Transition,
+    out: &mut Vec<(u32, u32)>,
+) {
+    let mut touched: Vec<(u32, u32)> = Vec::with_capacity(t.pre.len() + t.post.len());
+    for &(p, _) in t.pre.iter().chain(&t.post) {
+        let q = p.0 as u32;
+        if touched.iter().any(|&(r, _)| r == q) {
+            continue;
+        }
+        let mut n = current.get(p.0).copied().unwrap_or(0);
+        for &(pp, w) in &t.pre {
+            if pp == p {
+                n -= w;
+            }
+        }
+        for &(pp, w) in &t.post {
+            if pp == p {
+                n += w;
+            }
+        }
+        touched.push((q, n));
+    }
+    touched.sort_unstable();
+    out.clear();
+    let (mut a, mut b) = (0, 0);
+    let keep = |out: &mut Vec<(u32, u32)>, (p, n): (u32, u32)| {
+        if m0.get(p as usize).copied() != Some(n) {
+            out.push((p, n));
+        }
+    };
+    while a < base.len() || b < touched.len() {
+        match (base.get(a), touched.get(b)) {
+            (Some(&x), Some(&y)) if x.0 == y.0 => {
+                keep(out, y);
+                a += 1;
+                b += 1;
+            }
+            (Some(&x), Some(&y)) if x.0 < y.0 => {
+                out.push(x);
+                a += 1;
+            }
+            (Some(_), Some(&y)) => {
+                keep(out, y);
+                b += 1;
+            }
+            (Some(&x), None) => {
+                out.push(x);
+                a += 1;
+            }
+            (None, Some(&y)) => {
+                keep(out, y);
+                b += 1;
+            }
+            (None, None) => break,
+        }
+    }
 }
 
 /// A fast non-cryptographic hasher for token vectors (the Fx hash used by rustc):
@@ -164,8 +256,12 @@ impl Net {
             }
         }
 
+        let m0v = m0.as_slice().to_vec();
         let mut g = ReachabilityGraph {
-            markings: vec![m0.clone()],
+            m0: m0v.clone(),
+            diff: Vec::new(),
+            diff_start: vec![0, 0],
+            dense: OnceLock::new(),
             edges: Vec::new(),
             out_start: vec![0],
             parent: vec![None],
@@ -178,29 +274,48 @@ impl Net {
         };
         g.remember(0);
 
+        // The transitions enabled at M0: at any marking, a transition none of whose
+        // input places changed is enabled exactly when it is at M0.
+        let at_m0: Vec<usize> = (0..transitions.len())
+            .filter(|&t| {
+                transitions
+                    .get(t)
+                    .is_some_and(|tr| self.block_of(&m0v, tr).is_none())
+            })
+            .collect();
         let mut stamp = vec![usize::MAX; transitions.len()];
         let mut candidates: Vec<usize> = Vec::new();
-        let mut current: Vec<u32> = Vec::with_capacity(m0.len());
-        let mut next: Vec<u32> = Vec::with_capacity(m0.len());
+        // Marking i as a whole vector: M0 with its difference applied, undone after.
+        let mut current: Vec<u32> = m0v.clone();
+        let mut base: Vec<(u32, u32)> = Vec::new();
+        let mut next: Vec<(u32, u32)> = Vec::new();
         let mut i = 0;
-        'search: while i < g.markings.len() {
-            current.clear();
-            if let Some(m) = g.markings.get(i) {
-                current.extend_from_slice(m.as_slice());
+        'search: while i < g.len() {
+            base.clear();
+            base.extend_from_slice(g.diff_of(i));
+            for &(p, n) in &base {
+                if let Some(slot) = current.get_mut(p as usize) {
+                    *slot = n;
+                }
             }
             candidates.clear();
-            candidates.extend_from_slice(&sources);
-            for (p, &n) in current.iter().enumerate() {
+            let mut consider = |t: usize, candidates: &mut Vec<usize>| {
+                if let Some(s) = stamp.get_mut(t) {
+                    if *s != i {
+                        *s = i;
+                        candidates.push(t);
+                    }
+                }
+            };
+            for &t in sources.iter().chain(&at_m0) {
+                consider(t, &mut candidates);
+            }
+            for &(p, n) in &base {
                 if n == 0 {
                     continue;
                 }
-                for &t in consumers.get(p).map(Vec::as_slice).unwrap_or(&[]) {
-                    if let Some(s) = stamp.get_mut(t) {
-                        if *s != i {
-                            *s = i;
-                            candidates.push(t);
-                        }
-                    }
+                for &t in consumers.get(p as usize).map(Vec::as_slice).unwrap_or(&[]) {
+                    consider(t, &mut candidates);
                 }
             }
             candidates.sort_unstable();
@@ -212,18 +327,19 @@ impl Net {
                 if self.block_of(&current, tr).is_some() {
                     continue;
                 }
-                Net::apply_into(&current, tr, &mut next);
+                diff_after(&m0v, &current, &base, tr, &mut next);
                 let to = match g.find(&next) {
                     Some(j) => j,
                     None => {
-                        if g.markings.len() >= max_markings {
+                        if g.len() >= max_markings {
                             g.truncated_at = Some(max_markings);
                             let start = g.out_start.get(i).copied().unwrap_or(0);
                             g.edges.truncate(start);
                             break 'search;
                         }
-                        let j = g.markings.len();
-                        g.markings.push(Marking::new(next.clone()));
+                        let j = g.len();
+                        g.diff.extend_from_slice(&next);
+                        g.diff_start.push(g.diff.len());
                         g.remember(j);
                         g.parent.push(Some((i, TransitionId(t))));
                         g.depth.push(depth + 1);
@@ -236,6 +352,12 @@ impl Net {
                     to,
                 });
             }
+            for &(p, _) in &base {
+                if let (Some(slot), Some(&was)) = (current.get_mut(p as usize), m0v.get(p as usize))
+                {
+                    *slot = was;
+                }
+            }
             g.out_start.push(g.edges.len());
             i += 1;
             g.expanded = i;
@@ -245,20 +367,26 @@ impl Net {
 }
 
 impl ReachabilityGraph {
+    /// The difference of marking `i` from M0 (empty for M0 and out of range).
+    fn diff_of(&self, i: usize) -> &[(u32, u32)] {
+        match (self.diff_start.get(i), self.diff_start.get(i + 1)) {
+            (Some(&a), Some(&b)) => self.diff.get(a..b).unwrap_or(&[]),
+            _ => &[],
+        }
+    }
+
     /// Indexes marking `j` (the last one pushed) by its hash.
     fn remember(&mut self, j: usize) {
-        let Some(m) = self.markings.get(j) else {
-            return;
-        };
-        let older = self.index.insert(token_hash(m.as_slice()), j);
+        let h = diff_hash(self.diff_of(j));
+        let older = self.index.insert(h, j);
         self.same_hash.push(older.unwrap_or(usize::MAX));
     }
 
-    /// The index of the marking with these tokens, if it was reached.
-    fn find(&self, tokens: &[u32]) -> Option<usize> {
-        let mut j = *self.index.get(&token_hash(tokens))?;
+    /// The index of the marking with this difference from M0, if it was reached.
+    fn find(&self, diff: &[(u32, u32)]) -> Option<usize> {
+        let mut j = *self.index.get(&diff_hash(diff))?;
         loop {
-            if self.markings.get(j)?.as_slice() == tokens {
+            if self.diff_of(j) == diff {
                 return Some(j);
             }
             j = *self.same_hash.get(j)?;
@@ -268,29 +396,93 @@ impl ReachabilityGraph {
         }
     }
 
-    /// Reachable markings in discovery order; index 0 is M0.
-    pub fn markings(&self) -> &[Marking] {
-        &self.markings
+    /// Marking `i` as a whole vector.
+    fn build(&self, i: usize) -> Marking {
+        let mut tokens = self.m0.clone();
+        for &(p, n) in self.diff_of(i) {
+            if let Some(slot) = tokens.get_mut(p as usize) {
+                *slot = n;
+            }
+        }
+        Marking::new(tokens)
     }
 
-    /// The marking with this index.
+    /// Reachable markings in discovery order; index 0 is M0. Built as whole vectors on
+    /// the first call (markings x places of memory): [`tokens`](Self::tokens) and
+    /// [`for_each_marking`](Self::for_each_marking) read a large graph without that.
+    pub fn markings(&self) -> &[Marking] {
+        self.dense
+            .get_or_init(|| (0..self.len()).map(|i| self.build(i)).collect())
+    }
+
+    /// The marking with this index (see [`markings`](Self::markings)).
     pub fn marking(&self, index: usize) -> Option<&Marking> {
-        self.markings.get(index)
+        self.markings().get(index)
+    }
+
+    /// Tokens of `place` in marking `index`, without building whole markings.
+    pub fn tokens(&self, index: usize, place: crate::net::PlaceId) -> Option<u32> {
+        if index >= self.len() {
+            return None;
+        }
+        let d = self.diff_of(index);
+        match d.binary_search_by_key(&(place.0 as u32), |&(p, _)| p) {
+            Ok(k) => d.get(k).map(|&(_, n)| n),
+            Err(_) => self.m0.get(place.0).copied(),
+        }
+    }
+
+    /// Calls `f` with each marking in discovery order, through one reused vector
+    /// (no whole copy of the graph's markings is made); stops when `f` returns false.
+    pub fn for_each_marking(&self, mut f: impl FnMut(usize, &Marking) -> bool) {
+        let mut m = Marking::new(self.m0.clone());
+        for i in 0..self.len() {
+            let d = self.diff_of(i);
+            for &(p, n) in d {
+                let _ = m.set(crate::net::PlaceId(p as usize), n);
+            }
+            let go_on = f(i, &m);
+            for &(p, _) in d {
+                let was = self.m0.get(p as usize).copied().unwrap_or(0);
+                let _ = m.set(crate::net::PlaceId(p as usize), was);
+            }
+            if !go_on {
+                return;
+            }
+        }
+    }
+
+    /// `(place, tokens)` pairs stored for all markings (their differences from M0):
+    /// the graph's marking memory, which grows with what the firings change, not with
+    /// the places.
+    pub fn stored_entries(&self) -> usize {
+        self.diff.len()
     }
 
     /// Index of a marking, if it was reached.
     pub fn index_of(&self, marking: &Marking) -> Option<usize> {
-        self.find(marking.as_slice())
+        if marking.len() != self.m0.len() {
+            return None;
+        }
+        let diff: Vec<(u32, u32)> = marking
+            .as_slice()
+            .iter()
+            .zip(&self.m0)
+            .enumerate()
+            .filter(|(_, (a, b))| a != b)
+            .map(|(p, (&a, _))| (p as u32, a))
+            .collect();
+        self.find(&diff)
     }
 
     /// Number of markings found.
     pub fn len(&self) -> usize {
-        self.markings.len()
+        self.diff_start.len().saturating_sub(1)
     }
 
     /// Never true: M0 is always in the graph. Provided for API symmetry.
     pub fn is_empty(&self) -> bool {
-        self.markings.is_empty()
+        self.len() == 0
     }
 
     /// All firings, sorted by `(from, transition)`.
@@ -362,7 +554,7 @@ impl ReachabilityGraph {
     pub fn to_dot(&self, net: &Net) -> String {
         let mut s =
             String::from("digraph reachability {\n  node [shape=box, fontname=\"monospace\"];\n");
-        for (i, m) in self.markings.iter().enumerate() {
+        self.for_each_marking(|i, m| {
             let style = if self.is_expanded(i) {
                 ""
             } else {
@@ -372,7 +564,8 @@ impl ReachabilityGraph {
                 "  m{i} [label=\"M{i}: {}\"{style}];\n",
                 crate::dot::escape(&net.describe_marking(m))
             ));
-        }
+            true
+        });
         for e in &self.edges {
             let label = net.transition(e.transition).map(|t| t.id()).unwrap_or("?");
             s.push_str(&format!(

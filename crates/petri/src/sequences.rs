@@ -78,7 +78,14 @@ impl ReachabilityGraph {
         target: impl Fn(&Marking) -> bool,
     ) -> Finding<Option<FiringSequence>> {
         let exact_depth = self.exact_depth();
-        match self.markings().iter().position(target) {
+        let mut first = None;
+        self.for_each_marking(|i, m| {
+            if target(m) {
+                first = Some(i);
+            }
+            first.is_none()
+        });
+        match first {
             Some(i) => Finding {
                 value: Some(self.path_to(i)),
                 exact: self.depth(i).is_some_and(|d| d <= exact_depth),
@@ -105,7 +112,11 @@ impl ReachabilityGraph {
         max_len: usize,
     ) -> Finding<Vec<FiringSequence>> {
         let n = self.len();
-        let is_target: Vec<bool> = self.markings().iter().map(&target).collect();
+        let mut is_target: Vec<bool> = Vec::with_capacity(n);
+        self.for_each_marking(|_, m| {
+            is_target.push(target(m));
+            true
+        });
 
         // Distance (in firings) from each marking to the nearest target, by a
         // multi-source BFS on reversed edges.

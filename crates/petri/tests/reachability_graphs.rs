@@ -152,3 +152,45 @@ fn deadlock_and_dead_transition_found() {
     assert_eq!(g.markings()[1].tokens(b), 1);
     assert_eq!(g.dead_transitions(&net).value, vec![stuck]);
 }
+
+/// A token walking a chain of 1,000 places beside 9,000 places that hold a token each
+/// (a lot's car token among its spaces' `Free` tokens): every marking but M0 differs
+/// from M0 in exactly two places, so the graph stores two entries per marking, not
+/// 10,000; `tokens` and `for_each_marking` read what `markings()` holds, and the graph
+/// is the same chain as a hand count gives (1,000 markings, 999 edges).
+#[test]
+fn markings_are_stored_as_their_difference_from_m0() {
+    let mut net = Net::new();
+    let chain: Vec<_> = (0..1000)
+        .map(|i| net.add_place(&format!("c{i}"), u32::from(i == 0)).unwrap())
+        .collect();
+    let others: Vec<_> = (0..9000)
+        .map(|i| net.add_place(&format!("f{i}"), 1).unwrap())
+        .collect();
+    for w in chain.windows(2) {
+        let t = net.add_transition(&format!("t_{}", w[1].index())).unwrap();
+        net.add_arc_in(w[0], t, 1).unwrap();
+        net.add_arc_out(t, w[1], 1).unwrap();
+    }
+    let g = net.reachability(&net.initial_marking(), 10_000).unwrap();
+    assert!(g.is_complete());
+    assert_eq!((g.len(), g.edges().len()), (1000, 999));
+    assert_eq!(g.stored_entries(), 2 * 999);
+    for i in [0, 1, 500, 999] {
+        assert_eq!(g.tokens(i, chain[i]), Some(1));
+        assert_eq!(g.tokens(i, others[4321]), Some(1));
+        if i > 0 {
+            assert_eq!(g.tokens(i, chain[0]), Some(0));
+        }
+    }
+    assert_eq!(g.tokens(1000, chain[0]), None);
+    let mut seen = 0;
+    g.for_each_marking(|i, m| {
+        assert_eq!(m, &g.markings()[i]);
+        assert_eq!(m.tokens(chain[i]), 1);
+        seen += 1;
+        true
+    });
+    assert_eq!(seen, 1000);
+    assert_eq!(g.index_of(&g.markings()[777].clone()), Some(777));
+}

@@ -545,7 +545,11 @@ fn walks_to_target(
     max_len: usize,
 ) -> Vec<u64> {
     let n = graph.len();
-    let is_target: Vec<bool> = graph.markings().iter().map(target).collect();
+    let mut is_target: Vec<bool> = Vec::with_capacity(n);
+    graph.for_each_marking(|_, m| {
+        is_target.push(target(m));
+        true
+    });
     let mut out = vec![0u64; max_len + 1];
     let mut cur = vec![0u64; n];
     if is_target.first().copied().unwrap_or(false) {
