@@ -3,23 +3,24 @@
 //! under the banker's policy every car parks, with no contact and no deadlock, and the
 //! banker's policy, which lets cars follow one another into the aisle, ends sooner.
 
+// This test reads no held resources: the module's check of them goes unused here.
+#[cfg(not(debug_assertions))]
+#[allow(dead_code)]
+#[path = "common/fleet_checks.rs"]
+mod fleet_checks;
+
 #[cfg(not(debug_assertions))]
 mod release {
     use autopark::io::fleet_record::{CarOutcome, FleetRecord};
     use autopark::kernel::reservation::Policy;
-    use autopark::sim::fleet::{simulate_fleet, FleetOptions};
 
     fn run(policy: Policy) -> FleetRecord {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../../scenarios/garage-rush-hour.toml");
-        let sc = autopark::io::scenario_toml::parse(
-            &std::fs::read_to_string(&path).expect("readable scenario file"),
-            &path.display().to_string(),
-        )
-        .expect("shipped scenario");
-        let mut opts = FleetOptions::from_scenario(&sc);
-        opts.policy = policy;
-        simulate_fleet(&sc, &opts).expect("fleet run")
+        let sc = super::fleet_checks::shipped("garage-rush-hour");
+        let r = super::fleet_checks::run(&sc, policy);
+        // Contacts again from the trajectories alone, every car's footprint, no guard.
+        let steps = super::fleet_checks::assert_no_contact_on_trajectories(&sc, &r);
+        assert!(steps > 1000, "{steps} steps");
+        r
     }
 
     #[test]
