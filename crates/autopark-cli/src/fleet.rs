@@ -75,6 +75,18 @@ pub fn print_fleet(r: &FleetRecord, out: &Path) {
     }
     println!("deadlocks   {}", r.deadlocks);
     println!("collisions  {}", r.collisions);
+    let through: Vec<&str> = r
+        .cars
+        .iter()
+        .filter(|c| c.out_through_cells)
+        .map(|c| c.id.as_str())
+        .collect();
+    if !through.is_empty() {
+        println!(
+            "way out     through the kernel's cells (hybrid A* found none): {}",
+            through.join(", ")
+        );
+    }
     println!(
         "waiting     p50 {:.2} s, p95 {:.2} s; throughput {:.1} cars parked per hour; ended at {:.2} s",
         r.waited_p50_s, r.waited_p95_s, r.throughput_per_h, r.end_s

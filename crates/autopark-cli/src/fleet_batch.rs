@@ -70,8 +70,8 @@ pub fn run(args: Args) -> Result<()> {
         summary.runs, summary.policy, summary.cars, summary.parked, summary.left, summary.not_done
     );
     println!(
-        "deadlocks {} runs, contact steps {}",
-        summary.deadlocks, summary.collisions
+        "deadlocks {} runs, contact steps {}; left through the kernel's cells (hybrid A* found no way out) {}",
+        summary.deadlocks, summary.collisions, summary.left_through_cells
     );
     println!(
         "throughput {:.1} cars parked per hour; waiting p50 {:.2} s, p95 {:.2} s",

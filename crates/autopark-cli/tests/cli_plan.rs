@@ -14,23 +14,32 @@ fn keys(v: &Value) -> BTreeSet<&str> {
 /// The small scenario (one space, kerb only) keeps the debug-build test quick.
 const SCENARIO: &str = "scenarios/single-space-no-neighbours.toml";
 
-#[test]
-fn plan_writes_json_history_and_figures() {
-    let out = tmp("cli_plan");
-    let o = autopark(&[
+/// `autopark plan FILE` with a small GA (population 8, 4 generations, seed 3) into `out`.
+fn small_plan(
+    file: &std::path::Path,
+    out: &std::path::Path,
+    extra: &[&str],
+) -> std::process::Output {
+    let mut args = vec![
         "plan",
-        repo(SCENARIO).to_str().unwrap(),
+        file.to_str().unwrap(),
         "--population",
         "8",
         "--generations",
         "4",
         "--seed",
         "3",
-        "--weights",
-        "1,2,0.5",
         "--out",
         out.to_str().unwrap(),
-    ]);
+    ];
+    args.extend_from_slice(extra);
+    autopark(&args)
+}
+
+#[test]
+fn plan_writes_json_history_and_figures() {
+    let out = tmp("cli_plan");
+    let o = small_plan(&repo(SCENARIO), &out, &["--weights", "1,2,0.5"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let plan: Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("plan.json")).unwrap()).unwrap();
@@ -155,18 +164,7 @@ fn plan_writes_the_timed_trajectory_under_the_scenario_limits() {
         let file = out.join("s.toml");
         std::fs::create_dir_all(&out).unwrap();
         std::fs::write(&file, text).unwrap();
-        let o = autopark(&[
-            "plan",
-            file.to_str().unwrap(),
-            "--population",
-            "8",
-            "--generations",
-            "4",
-            "--seed",
-            "3",
-            "--out",
-            out.to_str().unwrap(),
-        ]);
+        let o = small_plan(&file, &out, &[]);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         let csv = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
         let mut lines = csv.lines();

@@ -10,12 +10,14 @@ use autopark::sim::fleet_batch::{run_batch, FleetLayout, FleetRow, FleetSummary}
 /// Prints the figures docs/fleet.md and the README quote.
 fn report(layout: &str, rows: &[FleetRow], s: &FleetSummary, t0: std::time::Instant) {
     println!(
-        "{layout}: {} runs, {} cars: {} parked, {} left, {} not done; {} deadlock runs, {} \
-         contact steps; {:.1} cars parked per hour; waiting p50 {:.2} s, p95 {:.2} s; {:.1} s",
+        "{layout}: {} runs, {} cars: {} parked, {} left ({} through the kernel's cells), {} not \
+         done; {} deadlock runs, {} contact steps; {:.1} cars parked per hour; waiting p50 \
+         {:.2} s, p95 {:.2} s; {:.1} s",
         rows.len(),
         s.cars,
         s.parked,
         s.left,
+        s.left_through_cells,
         s.not_done,
         s.deadlocks,
         s.collisions,

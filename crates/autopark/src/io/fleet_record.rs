@@ -55,6 +55,10 @@ pub struct CarRecord {
     pub arrive_s: f64,
     /// When it parked or left, s.
     pub done_s: Option<f64>,
+    /// A leaving car whose way out (its last plan) went through the lot net's cells,
+    /// hybrid A* having found none (`sim::fleet_plan::through_cells`); absent when false.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub out_through_cells: bool,
 }
 
 /// Who holds which resource from time `t` on.

@@ -242,6 +242,7 @@ impl<'a> Fleet<'a> {
                     car_contacts: 0,
                     arrive_s: task.arrive_s,
                     done_s: None,
+                    out_through_cells: false,
                 },
                 held: mine,
                 parked,
@@ -546,6 +547,7 @@ impl<'a> Fleet<'a> {
         }
         c.plans += 1;
         c.record.space = Some(planned.space.clone());
+        c.record.out_through_cells = planned.through_cells;
         c.fired = 0;
         c.sample = 0;
         c.route = Some(Active {

@@ -102,6 +102,10 @@ pub struct FleetSummary {
     pub waited_p50_s: f64,
     /// p95.
     pub waited_p95_s: f64,
+    /// Leaving cars that went out through the lot net's cells (hybrid A* found no way
+    /// out): counted, since it is the planner's fallback.
+    #[serde(default)]
+    pub left_through_cells: usize,
     /// Why cars were not done, counted.
     pub reasons: std::collections::BTreeMap<String, usize>,
 }
@@ -111,11 +115,13 @@ pub fn lot(per_row: usize) -> Result<Scenario, crate::model::scenario::ScenarioE
     let east = 6.5 * per_row as f64 + 8.0;
     let mut t = format!(
         "name = \"fleet-lot-{n}\"\ndrivable = [[-8.0, -1.0], [{east}, -1.0], [{east}, 12.0], [-8.0, 12.0]]\n\
-         [start]\nx = -6.0\ny = 4.0\ntheta_deg = 0.0\n[planner]\nfamily = \"arcs\"\n\
+         [start]\nx = {gx:?}\ny = {gy:?}\ntheta_deg = 0.0\n[planner]\nfamily = \"arcs\"\n\
          [controller]\nmax_time_s = 600.0\n\
          [[obstacles]]\nname = \"south kerb\"\nkind = \"kerb\"\npolygon = [[-8.0, -1.0], [{east}, -1.0], [{east}, 0.0], [-8.0, 0.0]]\n\
          [[obstacles]]\nname = \"north kerb\"\nkind = \"kerb\"\npolygon = [[-8.0, 11.0], [{east}, 11.0], [{east}, 12.0], [-8.0, 12.0]]\n",
-        n = 2 * per_row
+        n = 2 * per_row,
+        gx = GATE.x,
+        gy = GATE.y
     );
     for k in 0..per_row {
         let x = 3.25 + 6.5 * k as f64;
@@ -325,6 +331,11 @@ fn summarise(rows: &[FleetRow], records: &[FleetRecord], policy: Policy) -> Flee
         },
         waited_p50_s: quantile(&waits, 0.5),
         waited_p95_s: quantile(&waits, 0.95),
+        left_through_cells: records
+            .iter()
+            .flat_map(|r| r.cars.iter())
+            .filter(|c| c.out_through_cells && c.outcome == CarOutcome::Left)
+            .count(),
         reasons,
     }
 }

@@ -4,6 +4,7 @@
 
 use crate::collision::World;
 use crate::kernel::routes::KernelRoutes;
+use crate::kernel::LotGeometry;
 use crate::manoeuvre::cache::CacheSource;
 use crate::model::path::Path;
 use crate::model::scenario::Scenario;
@@ -20,6 +21,9 @@ pub const LEAVE_EXPANSIONS: usize = 20_000;
 pub(super) struct Planned {
     pub path: Path,
     pub space: String,
+    /// A leaving car's way out went through the lot net's cells ([`through_cells`]),
+    /// hybrid A* having found none: counted in the car's record.
+    pub through_cells: bool,
 }
 
 /// An arriving car's plan from `start` to one of the spaces `occupied` leaves free.
@@ -41,6 +45,7 @@ pub(super) fn plan_arrival(
         Ok(p) => Ok(Planned {
             path: p.path,
             space: p.space,
+            through_cells: false,
         }),
         Err(e) if routes.is_empty() => Err(format!("no free space reachable ({e})")),
         Err(e) => Err(e.to_string()),
@@ -101,6 +106,7 @@ pub(super) fn plan_departure(
             return Ok(Planned {
                 path,
                 space: space.to_string(),
+                through_cells: false,
             });
         }
     }
@@ -114,13 +120,17 @@ pub(super) fn plan_departure(
             return Ok(Planned {
                 path: p.path.reversed(),
                 space: space.to_string(),
+                through_cells: false,
             })
         }
         Err(e) => e,
     };
     if !sc.aisles.is_empty() {
+        let g = template.kernel().lot().geometry();
+        let mut moves = CellMoves::new(g);
         for (_, (entry, manoeuvre)) in &usable {
-            let Some(out) = through_cells(template, sc, world, *entry, exit, &entry_opts) else {
+            let Some(out) = through_cells(g, &mut moves, sc, world, *entry, exit, &entry_opts)
+            else {
                 continue;
             };
             let mut path = manoeuvre.reversed();
@@ -129,6 +139,7 @@ pub(super) fn plan_departure(
                 return Ok(Planned {
                     path,
                     space: space.to_string(),
+                    through_cells: true,
                 });
             }
         }
@@ -165,7 +176,8 @@ const JOIN_HEADING_RAD: f64 = 0.5;
 /// built with every space free, so each move is checked in `world` (the lot as it
 /// stands) before the chain uses it; the caller checks the whole path again.
 fn through_cells(
-    template: &KernelRoutes,
+    g: &LotGeometry,
+    moves: &mut CellMoves,
     sc: &Scenario,
     world: &World,
     entry: Pose,
@@ -173,7 +185,6 @@ fn through_cells(
     opts: &HybridOptions,
 ) -> Option<Path> {
     use crate::model::angle::wrap_pi;
-    let g = template.kernel().lot().geometry();
     let cells = &g.grid.cells;
     let search = |a: Pose, b: Pose| {
         hybrid_astar::search(world, &sc.vehicle, &sc.margins, a, b, opts)
@@ -200,12 +211,11 @@ fn through_cells(
         })
         .collect();
     by_distance(&mut joins);
-    let mut clear: Vec<Option<bool>> = vec![None; g.moves.len()];
     for &(_, _, c0) in joins.iter().take(CELL_TRIES) {
         let Some(first) = search(entry, cells[c0].pose) else {
             continue;
         };
-        let via = cheapest_moves(sc, world, g, c0, &mut clear);
+        let via = moves.cheapest_from(sc, world, g, c0);
         let mut leaves: Vec<(bool, f64, usize)> = (0..cells.len())
             .filter(|&i| i != c0 && via[i].is_some() && heads(i, exit.theta))
             .map(|i| {
@@ -242,57 +252,75 @@ fn through_cells(
     None
 }
 
-/// Dijkstra over the cells from `c0` on the lot net's forward moves and turns (chord
-/// lengths), each move used only once its piece of path is clear in `world` (memoised
-/// in `clear` across calls): for each cell reached, the move that reaches it.
-fn cheapest_moves(
-    sc: &Scenario,
-    world: &World,
-    g: &crate::kernel::LotGeometry,
-    c0: usize,
-    clear: &mut [Option<bool>],
-) -> Vec<Option<usize>> {
-    use crate::kernel::lot_move::{Node, SPACING_M};
-    let cells = &g.grid.cells;
-    let mut out_of: Vec<Vec<usize>> = vec![Vec::new(); cells.len()];
-    for (k, m) in g.moves.iter().enumerate() {
-        if let (Node::Cell(i), Node::Cell(_), crate::model::path::Gear::Forward) =
-            (m.from, m.to, m.gear)
-        {
-            if let Some(v) = out_of.get_mut(i) {
-                v.push(k);
+/// The lot net's forward moves and turns between cells, by leaving cell, and which of
+/// them are clear in the lot as it stands (found when first needed): built once per
+/// departure plan and shared by the entries it tries.
+struct CellMoves {
+    out_of: Vec<Vec<usize>>,
+    clear: Vec<Option<bool>>,
+}
+
+impl CellMoves {
+    fn new(g: &LotGeometry) -> CellMoves {
+        use crate::kernel::lot_move::Node;
+        let mut out_of: Vec<Vec<usize>> = vec![Vec::new(); g.grid.cells.len()];
+        for (k, m) in g.moves.iter().enumerate() {
+            if let (Node::Cell(i), Node::Cell(_), crate::model::path::Gear::Forward) =
+                (m.from, m.to, m.gear)
+            {
+                if let Some(v) = out_of.get_mut(i) {
+                    v.push(k);
+                }
             }
         }
-    }
-    let checker = sc.checker(world);
-    let mut dist = vec![f64::INFINITY; cells.len()];
-    let mut via: Vec<Option<usize>> = vec![None; cells.len()];
-    // Distances in micrometres: integer keys for the heap.
-    let mut heap = std::collections::BinaryHeap::new();
-    dist[c0] = 0.0;
-    heap.push((std::cmp::Reverse(0u64), c0));
-    while let Some((std::cmp::Reverse(dq), i)) = heap.pop() {
-        let d = dq as f64 * 1e-6;
-        if d > dist[i] + 1e-6 {
-            continue;
+        CellMoves {
+            out_of,
+            clear: vec![None; g.moves.len()],
         }
-        for &k in &out_of[i] {
-            let m = &g.moves[k];
-            let Node::Cell(j) = m.to else { continue };
-            let nd = d + (m.end.position() - m.start.position()).length();
-            if nd + 1e-6 >= dist[j] {
+    }
+
+    /// Dijkstra over the cells from `c0` on the moves' chord lengths, each move used
+    /// only once its piece of path is clear in `world`: for each cell reached, the move
+    /// that reaches it.
+    fn cheapest_from(
+        &mut self,
+        sc: &Scenario,
+        world: &World,
+        g: &LotGeometry,
+        c0: usize,
+    ) -> Vec<Option<usize>> {
+        use crate::kernel::lot_move::{Node, SPACING_M};
+        let cells = &g.grid.cells;
+        let checker = sc.checker(world);
+        let mut dist = vec![f64::INFINITY; cells.len()];
+        let mut via: Vec<Option<usize>> = vec![None; cells.len()];
+        // Distances in micrometres: integer keys for the heap.
+        let mut heap = std::collections::BinaryHeap::new();
+        dist[c0] = 0.0;
+        heap.push((std::cmp::Reverse(0u64), c0));
+        while let Some((std::cmp::Reverse(dq), i)) = heap.pop() {
+            let d = dq as f64 * 1e-6;
+            if d > dist[i] + 1e-6 {
                 continue;
             }
-            let ok = *clear[k].get_or_insert_with(|| {
-                m.segment(SPACING_M)
-                    .is_some_and(|seg| checker.check_path(&Path::new(vec![seg])).is_ok())
-            });
-            if ok {
-                dist[j] = nd;
-                via[j] = Some(k);
-                heap.push((std::cmp::Reverse((nd * 1e6) as u64), j));
+            for &k in &self.out_of[i] {
+                let m = &g.moves[k];
+                let Node::Cell(j) = m.to else { continue };
+                let nd = d + (m.end.position() - m.start.position()).length();
+                if nd + 1e-6 >= dist[j] {
+                    continue;
+                }
+                let ok = *self.clear[k].get_or_insert_with(|| {
+                    m.segment(SPACING_M)
+                        .is_some_and(|seg| checker.check_path(&Path::new(vec![seg])).is_ok())
+                });
+                if ok {
+                    dist[j] = nd;
+                    via[j] = Some(k);
+                    heap.push((std::cmp::Reverse((nd * 1e6) as u64), j));
+                }
             }
         }
+        via
     }
-    via
 }
