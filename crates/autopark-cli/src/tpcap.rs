@@ -119,8 +119,9 @@ fn write_outputs(
     let mut f = std::io::BufWriter::new(file);
     writeln!(f, "t,x,y,theta")?;
     for [t, x, y, th] in s.solution_rows() {
-        // Absolute coordinates can be ~1e9 m: print enough digits for 1e-6 m.
-        writeln!(f, "{t:.6},{x:.6},{y:.6},{th:.6}")?;
+        // 1e-10 m and rad: the steering of a spread jump's micro-steps, tens of
+        // micrometres long, is read from these differences (`planning::steer_spread`).
+        writeln!(f, "{t:.10},{x:.10},{y:.10},{th:.10}")?;
     }
     f.flush()
         .with_context(|| format!("writing {}", sol.display()))?;
@@ -214,10 +215,10 @@ pub fn write_trajectory_csv(
     for r in &trajectory.points {
         let p = frame(r.pose());
         w.write_record([
-            format!("{:.6}", r.t_s),
-            format!("{:.6}", p.x),
-            format!("{:.6}", p.y),
-            format!("{:.6}", r.theta_rad),
+            format!("{:.10}", r.t_s),
+            format!("{:.10}", p.x),
+            format!("{:.10}", p.y),
+            format!("{:.10}", r.theta_rad),
             format!("{:.6}", r.v_mps),
             format!("{:.6}", r.steer_rad),
             format!("{:.6}", r.accel_mps2),

@@ -186,15 +186,30 @@ fn objective(
 }
 
 /// Solves `min 1/2 z' P z + q' z` with the first `equalities` rows of `A z <= b` held
-/// as equalities.
+/// as equalities, in the offsets `d = z - origin` from a point near the answer (the
+/// reference): boxes a tenth of a millimetre wide around coordinates of tens of metres
+/// are then numbers near one to the solver, not differences of large ones, which it
+/// would call infeasible.
 fn solve_qp(
     nv: usize,
     p: Vec<(usize, usize, f64)>,
     q: &[f64],
     a: Vec<(usize, usize, f64)>,
-    b: Vec<f64>,
+    mut b: Vec<f64>,
     equalities: usize,
+    origin: &[f64],
 ) -> Result<Vec<f64>, SmoothError> {
+    // q + P origin (P symmetric, given by its upper triangle), b - A origin.
+    let mut q: Vec<f64> = q.to_vec();
+    for &(i, j, v) in &p {
+        q[i] += v * origin[j];
+        if i != j {
+            q[j] += v * origin[i];
+        }
+    }
+    for &(r, j, v) in &a {
+        b[r] -= v * origin[j];
+    }
     let m = b.len();
     let unzip = |t: Vec<(usize, usize, f64)>| {
         let mut ii = Vec::with_capacity(t.len());
@@ -217,14 +232,20 @@ fn solve_qp(
         .max_iter(200)
         .build()
         .map_err(|e| SmoothError::Solver(e.to_string()))?;
-    let mut solver = DefaultSolver::new(&pm, q, &am, &b, &cones, settings)
+    let mut solver = DefaultSolver::new(&pm, &q, &am, &b, &cones, settings)
         .map_err(|e| SmoothError::Solver(e.to_string()))?;
     solver.solve();
     match solver.solution.status {
         SolverStatus::Solved | SolverStatus::AlmostSolved => {}
         s => return Err(SmoothError::Solver(format!("{s:?}"))),
     }
-    Ok(solver.solution.x.clone())
+    Ok(solver
+        .solution
+        .x
+        .iter()
+        .zip(origin)
+        .map(|(d, o)| d + o)
+        .collect())
 }
 
 /// Smooths the run `reference` (rows equally spaced `ds_m` apart, in driving order, in
@@ -341,9 +362,15 @@ pub fn smooth_run(
         );
     }
     let h = SPACING_FLOOR * ds_m;
-    let bound = kappa_max * h * h;
     for (i, r) in reference.iter().enumerate().take(n - 1).skip(1) {
         let nrm = DVec2::new(-r.theta.sin(), r.theta.cos());
+        // Never tighter than the reference's own second difference, so that the
+        // reference stays a solution when the caller lowers `kappa_max` after a
+        // steering check (the search's curvature is within the limit by construction).
+        let own = nrm
+            .dot(reference[i - 1].position() - 2.0 * r.position() + reference[i + 1].position())
+            .abs();
+        let bound = (kappa_max * h * h).max(own * (1.0 + 1e-9));
         let t = [
             (x(i - 1), nrm.x),
             (y(i - 1), nrm.y),
@@ -357,7 +384,8 @@ pub fn smooth_run(
         row(&neg, bound, &mut ab);
     }
     let (a, b) = ab;
-    let z = solve_qp(nv, p, &q, a, b, equalities)?;
+    let origin: Vec<f64> = reference.iter().flat_map(|r| [r.x, r.y]).collect();
+    let z = solve_qp(nv, p, &q, a, b, equalities, &origin)?;
     Ok((0..n).map(|i| DVec2::new(z[x(i)], z[y(i)])).collect())
 }
 
@@ -410,6 +438,27 @@ mod tests {
         for (p, q) in out.iter().zip(&r) {
             assert!((*p - q.position()).length() < 1e-6, "{p} vs {q:?}");
         }
+    }
+
+    #[test]
+    fn a_reference_over_the_curvature_bound_stays_a_solution() {
+        // An arc at 0.25 /m with the bound lowered to 0.2 (as the steering check lowers
+        // it after a try): the rows where the reference is tighter keep its own bound,
+        // so the QP still solves (it was PrimalInfeasible on TPCAP case 1 run 2).
+        let seg = Segment::arc(Pose::new(3.0, -2.0, 0.4), 0.25, 4.0, Gear::Reverse, 0.05);
+        let r = resampled(&seg, 0.1);
+        let w = vec![0.05; r.len()];
+        let out = smooth_run(
+            &r,
+            Gear::Reverse,
+            0.1,
+            &w,
+            0.2,
+            Ends::AS_SEARCHED,
+            &Weights::default(),
+        );
+        let out = out.expect("the reference itself is feasible");
+        assert_eq!(out.len(), r.len());
     }
 
     #[test]

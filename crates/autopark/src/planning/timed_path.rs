@@ -40,6 +40,11 @@ pub struct TimingOptions {
     pub check_step_m: f64,
     /// QP solves per run before its search geometry is kept.
     pub max_solves: usize,
+    /// Distance of the frame the rows are written in from this one's origin, m (a TPCAP
+    /// case's coordinates can be 10^10 m away). Far frames print coarser coordinates, so
+    /// steering jumps are spread over longer steps there, or not at all
+    /// ([`super::steer_spread::step_m`]).
+    pub output_offset_m: f64,
 }
 
 impl Default for TimingOptions {
@@ -52,6 +57,7 @@ impl Default for TimingOptions {
             check_margin_m: 0.01,
             check_step_m: 0.01,
             max_solves: 12,
+            output_offset_m: 0.0,
         }
     }
 }
@@ -156,7 +162,8 @@ fn timed_with(
             }
         }
     }
-    let points = time_runs(&runs, vehicle.wheelbase, &opts.limits);
+    let step = super::steer_spread::step_m(opts.output_offset_m);
+    let points = time_runs(&runs, vehicle.wheelbase, &opts.limits, step);
     (Trajectory { points }, geometry)
 }
 
@@ -230,7 +237,7 @@ fn smooth_segment(
     let weights = Weights::default();
     let mut last = String::new();
     // Start with the steering the car stands with, end straight; where there is no room
-    // for that, end as searched; then both ends as searched.
+    // for that, end as searched; then start as searched; then both ends as searched.
     let ramp = ramps.then_some(StopRamp {
         accel_mps2: opts.limits.a_mps2 * HEADROOM,
         v_max_mps: opts.limits.v_mps * HEADROOM,
@@ -257,6 +264,13 @@ fn smooth_segment(
             start_kappa: Some(start_kappa),
             end_kappa: None,
             ramp: None,
+        },
+        // The search's start (the steering then turns at the stop before it) with a
+        // straight end still beats keeping the whole run as searched.
+        Ends {
+            start_kappa: None,
+            end_kappa: Some(0.0),
+            ramp,
         },
         Ends::AS_SEARCHED,
     ]

@@ -4,9 +4,21 @@
 //!
 //! [`Path`]: crate::model::path::Path
 
+use crate::model::angle::wrap_pi;
 use crate::model::path::{Gear, Path, Segment};
 use crate::model::vehicle::Pose;
 use serde::{Deserialize, Serialize};
+
+/// The steering a bicycle of wheelbase `wheelbase_m` holds to drive from `a` to `b` in
+/// `gear`: `atan(l dtheta / ds)`, the evaluator's reading of two rows (0 for rows at the
+/// same place).
+pub fn steer_between(a: Pose, b: Pose, gear: Gear, wheelbase_m: f64) -> f64 {
+    let ds = (b.position() - a.position()).length();
+    if ds <= 1e-9 {
+        return 0.0;
+    }
+    (wheelbase_m * wrap_pi(b.theta - a.theta) / (gear.sign() * ds)).atan()
+}
 
 /// One row of a trajectory.
 ///

@@ -22,7 +22,7 @@ use crate::io::tpcap_csv::TpcapCase;
 use crate::model::angle::heading_error;
 use crate::model::vehicle::{Pose, Vehicle};
 use crate::planning::hybrid_astar::{self, HybridOptions, HybridPlan, PlanError};
-use crate::planning::timed_path::{search_vehicle, timed, Geometry};
+use crate::planning::timed_path::{search_vehicle, timed, Geometry, TimingOptions};
 use crate::planning::trajectory::Trajectory;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
@@ -362,7 +362,12 @@ pub fn plan_case(
     let searcher = search_vehicle(vehicle, &opts.timing.limits);
     let (plan, margins, failed_attempts) = plan_with_fallbacks(&local, &searcher, opts)?;
     let t1 = std::time::Instant::now();
-    let (trajectory, geometry) = timed(&plan.path, &local.world, vehicle, &opts.timing);
+    // The rows are written in the case's frame, which may be far from this one.
+    let timing = TimingOptions {
+        output_offset_m: local.origin[0].hypot(local.origin[1]),
+        ..opts.timing.clone()
+    };
+    let (trajectory, geometry) = timed(&plan.path, &local.world, vehicle, &timing);
     Ok(Planned {
         local,
         plan,
