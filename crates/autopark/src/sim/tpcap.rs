@@ -314,7 +314,8 @@ fn plan_with_fallbacks(
             Err(
                 e @ (PlanError::Exhausted { .. }
                 | PlanError::ExpansionBudget { .. }
-                | PlanError::TimeBudget { .. }),
+                | PlanError::TimeBudget { .. }
+                | PlanError::NoEscape { .. }),
             ) => {
                 failed.push((m, e.to_string()));
                 last = Some(e);

@@ -23,17 +23,21 @@
 //! [`search`] drives out of the goal the way a driver would (full-lock moves alternating
 //! gears, each as long as the margins allow) until the car is clear; the analytic
 //! expansion then also tries the ends of these escapes, and a plan through one ends
-//! with the escape driven backwards.
+//! with the escape driven backwards. Where none gets out of a very tight goal and the
+//! search has not got in after a few thousand expansions, a uniform-cost search over
+//! moves of 2 cm finds the way out (`escape.rs`), or reports at once that there is none
+//! at these margins ([`PlanError::NoEscape`]).
 //!
 //! The search is deterministic: the open list is ordered by `(f, insertion counter)`.
 //!
 //! Split as PythonRobotics splits its hybrid A*: [`options`] (settings and their checks),
-//! [`heuristic`] (the 2-D distance grid) and [`search`] (the node search, analytic
-//! expansion and escapes).
+//! [`heuristic`] (the 2-D distance grid), `escape` (the ways out of a tight goal) and
+//! [`search`] (the node search and analytic expansion).
 //!
 //! [`ValidityChecker::check_segment`]: crate::collision::ValidityChecker::check_segment
 //! [`ValidityChecker::check_path`]: crate::collision::ValidityChecker::check_path
 
+mod escape;
 mod heuristic;
 pub mod options;
 pub mod search;
@@ -101,6 +105,15 @@ pub enum PlanError {
         expansions: usize,
         /// Wall time, s.
         elapsed_s: f64,
+    },
+    /// The goal is boxed in: neither the full-lock escapes nor the searched one
+    /// (`escape.rs`) get out of it within their budgets at these margins.
+    #[error("no way out of the goal with at most {gear_changes} gear changes at these margins ({expansions} escape expansions)")]
+    NoEscape {
+        /// Most gear changes the searched escape allows.
+        gear_changes: usize,
+        /// Its expansions.
+        expansions: usize,
     },
     /// The expansion budget ran out.
     #[error("expansion budget of {limit} reached ({elapsed_s:.3} s, {analytic_attempts} analytic attempts)")]

@@ -1,6 +1,7 @@
 //! The node search of hybrid A*: primitives, the analytic expansion to the goal (and to
 //! the ends of the escapes from a tight goal), and the path assembled from the nodes.
 
+use super::escape::{escapes, searched, Escape, SEARCH_AFTER_EXPANSIONS, SEARCH_BELOW_M};
 use super::heuristic::{build_grid, search_area, Grid};
 use super::options::{check_options, HybridOptions};
 use super::{HybridPlan, PlanError, PlanStats};
@@ -229,6 +230,14 @@ impl<'a> Search<'a> {
                 });
             }
             self.stats.expansions += 1;
+            if self.stats.expansions == SEARCH_AFTER_EXPANSIONS
+                && self.escapes.is_empty()
+                && self.opts.escape_moves > 0
+                && self.checker.slack(self.goal).slack_m < SEARCH_BELOW_M
+            {
+                let found = searched(&self.checker, self.goal, self.kappa, self.opts)?;
+                self.escapes.extend(found);
+            }
             if let Some(plan) = self.analytic(item.node, node)? {
                 return Ok(plan);
             }
@@ -424,66 +433,6 @@ fn segments_cost(
         }
     }
     c
-}
-
-/// A way out of a tight goal: full-lock moves alternating gears, each as long as the
-/// margins allow, until the footprint has `escape_clearance_m` of clearance.
-struct Escape {
-    /// Where the escape ends (clear of the tight spot).
-    end: Pose,
-    /// The escape driven backwards: from `end` to the goal, in driving order.
-    back: Vec<Segment>,
-}
-
-/// Escapes from the goal, turning either way and starting in either gear. Forward with
-/// left lock and reverse with right lock both turn the car left, so the heading keeps
-/// growing (or, mirrored, shrinking) while the car wiggles out of a space that is too
-/// short to leave in one move, the way a driver leaves a tight parallel space.
-fn escapes(checker: &ValidityChecker, goal: Pose, kappa: f64, o: &HybridOptions) -> Vec<Escape> {
-    let clear = |p: Pose| checker.slack(p).slack_m;
-    let mut out = Vec::new();
-    if o.escape_moves == 0 || clear(goal) >= o.escape_clearance_m {
-        return out;
-    }
-    for (fwd_turn, rev_turn) in [(1.0, -1.0), (-1.0, 1.0), (1.0, 1.0), (-1.0, -1.0)] {
-        for first in [Gear::Forward, Gear::Reverse] {
-            let mut pose = goal;
-            let mut gear = first;
-            let mut moves: Vec<Segment> = Vec::new();
-            for _ in 0..o.escape_moves {
-                let k = kappa
-                    * if gear == Gear::Forward {
-                        fwd_turn
-                    } else {
-                        rev_turn
-                    };
-                let probe = Segment::arc(pose, k, o.escape_move_max_m, gear, o.sample_spacing_m);
-                let d = match checker.check_segment(&probe, 0) {
-                    Ok(_) => o.escape_move_max_m,
-                    Err(c) => (c.s_m - 0.01).max(0.0),
-                };
-                if d < 0.02 {
-                    break;
-                }
-                let seg = Segment::arc(pose, k, d, gear, o.sample_spacing_m);
-                let Some(end) = seg.end() else { break };
-                if checker.check_segment(&seg, 0).is_err() {
-                    break;
-                }
-                moves.push(seg);
-                pose = Pose::new(end.x, end.y, wrap_pi(end.theta));
-                if clear(pose) >= o.escape_clearance_m {
-                    out.push(Escape {
-                        end: pose,
-                        back: moves.iter().rev().map(Segment::reversed).collect(),
-                    });
-                    break;
-                }
-                gear = gear.flip();
-            }
-        }
-    }
-    out
 }
 
 /// The primitives from the start to `last`, then the analytic tail, merged into one
