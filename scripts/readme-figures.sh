@@ -231,7 +231,8 @@ if [ -n "${TPCAP_ALL:-}" ]; then
   echo "  $ autopark tpcap --all \$TPCAP_ALL --plant ideal"
   "$bin" tpcap --all "$TPCAP_ALL" --plant ideal --out "$out/tpcap-all" > /dev/null 2>&1 || true
   tpcap_table "$out/tpcap-all"
-  sed 's/^/  /' "$out/tpcap-all/tpcap.md"
+  echo "  the README's table (scripts/tpcap-table.py, today's from docs/figures/tpcap-today.csv):"
+  python3 "$here/scripts/tpcap-table.py" "$out/tpcap-all" | sed 's/^/  /'
 fi
 
 echo
