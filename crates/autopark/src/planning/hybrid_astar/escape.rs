@@ -11,12 +11,12 @@
 //! is a thin tube in `(x, y, theta)` that only short moves follow.
 
 use super::options::HybridOptions;
+use super::queue::QItem;
 use super::PlanError;
 use crate::collision::ValidityChecker;
 use crate::model::angle::wrap_pi;
 use crate::model::path::{Gear, Segment};
 use crate::model::vehicle::Pose;
-use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
 
 /// A way out of a tight goal: full-lock moves alternating gears, each as long as the
@@ -123,31 +123,6 @@ pub const SEARCH_BELOW_M: f64 = 0.16;
 /// a plan, so that the goals it gets into quickly (most) never pay for it.
 pub const SEARCH_AFTER_EXPANSIONS: usize = 3_000;
 
-#[derive(Clone, Copy)]
-struct Item {
-    cost: f64,
-    seq: u64,
-    node: usize,
-}
-
-impl PartialEq for Item {
-    fn eq(&self, o: &Self) -> bool {
-        self.cmp(o) == Ordering::Equal
-    }
-}
-impl Eq for Item {}
-impl PartialOrd for Item {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Item {
-    /// Reversed, so that `BinaryHeap` pops the smallest `(cost, seq)`.
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.cost.total_cmp(&self.cost).then(o.seq.cmp(&self.seq))
-    }
-}
-
 /// One state of the searched escape: the pose, the move that led here (gear and
 /// steering, -1, 0 or 1 of full lock) and from where.
 struct Step {
@@ -193,13 +168,13 @@ pub(super) fn searched(
     let mut best: HashMap<StepKey, f64> = HashMap::new();
     let mut open = BinaryHeap::new();
     let mut seq = 0u64;
-    open.push(Item {
-        cost: 0.0,
+    open.push(QItem {
+        f: 0.0,
         seq,
         node: 0,
     });
     let mut expansions = 0usize;
-    while let Some(Item { cost, node, .. }) = open.pop() {
+    while let Some(QItem { f: cost, node, .. }) = open.pop() {
         let Step {
             pose,
             gear,
@@ -245,8 +220,8 @@ pub(super) fn searched(
                     gear_changes: gear_changes + usize::from(change),
                 });
                 seq += 1;
-                open.push(Item {
-                    cost: c,
+                open.push(QItem {
+                    f: c,
                     seq,
                     node: steps.len() - 1,
                 });

@@ -4,13 +4,13 @@
 //! on any feasible path, so the search prunes such cells.
 
 use super::options::MAX_GRID_CELLS;
+use super::queue::QItem;
 use super::PlanError;
 use crate::collision::{Margins, World};
 use crate::geometry::segment::point_segment_distance;
 use crate::geometry::Polygon;
 use crate::model::vehicle::{Pose, Vehicle};
 use glam::DVec2;
-use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 /// The 2-D grid: cell geometry and the obstacle-aware distance to the goal.
@@ -149,25 +149,19 @@ pub(super) fn build_grid(
     if let Some(b) = blocked.get_mut(src) {
         *b = false;
     }
-    #[derive(PartialEq)]
-    struct Item(f64, usize);
-    impl Eq for Item {}
-    impl PartialOrd for Item {
-        fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-            Some(self.cmp(o))
-        }
-    }
-    impl Ord for Item {
-        fn cmp(&self, o: &Self) -> Ordering {
-            o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
-        }
-    }
+    // The cell index is the tie-break (`seq`): the same order as before, by distance
+    // then index.
+    let item = |d: f64, i: usize| QItem {
+        f: d,
+        seq: i as u64,
+        node: i,
+    };
     let mut heap = BinaryHeap::new();
     let d0 = (goal - grid.centre(gx, gy)).length();
     if let Some(d) = grid.dist.get_mut(src) {
         *d = d0;
     }
-    heap.push(Item(grid.dist.get(src).copied().unwrap_or(0.0), src));
+    heap.push(item(grid.dist.get(src).copied().unwrap_or(0.0), src));
     let diag = res * std::f64::consts::SQRT_2;
     let moves: [(i64, i64, f64); 8] = [
         (1, 0, res),
@@ -179,7 +173,7 @@ pub(super) fn build_grid(
         (-1, 1, diag),
         (-1, -1, diag),
     ];
-    while let Some(Item(d, i)) = heap.pop() {
+    while let Some(QItem { f: d, node: i, .. }) = heap.pop() {
         if grid.dist.get(i).is_some_and(|&di| d > di) {
             continue;
         }
@@ -197,7 +191,7 @@ pub(super) fn build_grid(
             if let Some(dj) = grid.dist.get_mut(j) {
                 if nd < *dj {
                     *dj = nd;
-                    heap.push(Item(nd, j));
+                    heap.push(item(nd, j));
                 }
             }
         }

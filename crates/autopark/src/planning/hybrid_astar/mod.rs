@@ -40,6 +40,7 @@
 mod escape;
 mod heuristic;
 pub mod options;
+mod queue;
 pub mod search;
 
 pub use options::{HybridOptions, MAX_GRID_CELLS};

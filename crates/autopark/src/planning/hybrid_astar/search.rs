@@ -4,6 +4,7 @@
 use super::escape::{escapes, searched, Escape, SEARCH_AFTER_EXPANSIONS, SEARCH_BELOW_M};
 use super::heuristic::{build_grid, search_area, Grid};
 use super::options::{check_options, HybridOptions};
+use super::queue::QItem;
 use super::{HybridPlan, PlanError, PlanStats};
 use crate::collision::swept::CONTACT_TOLERANCE_M;
 use crate::collision::{Margins, ValidityChecker, World};
@@ -12,7 +13,6 @@ use crate::model::path::{Gear, Path, PathPoint, Segment};
 use crate::model::vehicle::{advance_arc, Pose, Vehicle};
 use crate::planning::rs_path;
 use glam::DVec2;
-use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap, HashSet};
 use std::f64::consts::TAU;
 use std::time::Instant;
@@ -28,31 +28,6 @@ struct Node {
     gear: Option<Gear>,
     steer: f64,
     slack: f64,
-}
-
-#[derive(Debug, Clone, Copy)]
-struct QItem {
-    f: f64,
-    seq: u64,
-    node: usize,
-}
-
-impl PartialEq for QItem {
-    fn eq(&self, o: &Self) -> bool {
-        self.cmp(o) == Ordering::Equal
-    }
-}
-impl Eq for QItem {}
-impl PartialOrd for QItem {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for QItem {
-    /// Reversed, so that `BinaryHeap` pops the smallest `(f, seq)`.
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.f.total_cmp(&self.f).then(o.seq.cmp(&self.seq))
-    }
 }
 
 /// Plans a path from `start` to `goal` that keeps `margins` from every obstacle and the
