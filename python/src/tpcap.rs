@@ -99,11 +99,8 @@ fn tpcap_solve(
             ]
         })
         .collect();
-    let mut csv = String::from("t,x,y,theta\n");
-    for [t, x, y, th] in solved.solution_rows() {
-        // As `autopark tpcap` writes solution.csv.
-        csv.push_str(&format!("{t:.6},{x:.6},{y:.6},{th:.6}\n"));
-    }
+    // As `autopark tpcap` writes solution.csv.
+    let csv = autopark::io::tpcap_solution::to_text(&solved.solution_rows());
     to_json(&SolveOut {
         record: &solved.record,
         trajectory,

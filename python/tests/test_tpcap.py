@@ -35,8 +35,12 @@ def test_solve_and_score_equal_the_cli(case_path, autopark_bin, tmp_path):
     with open(tmp_path / "trajectory.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     assert len(rows) == len(sol.trajectory)
-    for name in ("t", "x", "y", "theta", "v", "phi", "a", "omega"):
-        assert [f"{v:.6f}" for v in sol.trajectory[name]] == [r[name] for r in rows], name
+    # The pose columns are written to 1e-10 (spread steering steps are 5e-5 m long),
+    # the rest to 1e-6.
+    columns = [("t", 10), ("x", 10), ("y", 10), ("theta", 10)]
+    columns += [("v", 6), ("phi", 6), ("a", 6), ("omega", 6)]
+    for name, digits in columns:
+        assert [f"{v:.{digits}f}" for v in sol.trajectory[name]] == [r[name] for r in rows], name
     # An array scores as the same rows do.
     assert blank_timings(ap.tpcap.score(case, sol.solution)) == blank_timings(cli_score)
 

@@ -7,7 +7,6 @@ use autopark::control::TwoStageController;
 use autopark::sim::tpcap::{solve, tpcap_vehicle, SolveOptions, Solved};
 use autopark::sim::tpcap_score::Score;
 use clap::Parser;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// Arguments of `autopark tpcap`.
@@ -115,16 +114,11 @@ fn write_outputs(
     })?;
 
     let sol = out.join("solution.csv");
-    let file = std::fs::File::create(&sol).with_context(|| format!("writing {}", sol.display()))?;
-    let mut f = std::io::BufWriter::new(file);
-    writeln!(f, "t,x,y,theta")?;
-    for [t, x, y, th] in s.solution_rows() {
-        // 1e-10 m and rad: the steering of a spread jump's micro-steps, tens of
-        // micrometres long, is read from these differences (`planning::steer_spread`).
-        writeln!(f, "{t:.10},{x:.10},{y:.10},{th:.10}")?;
-    }
-    f.flush()
-        .with_context(|| format!("writing {}", sol.display()))?;
+    std::fs::write(
+        &sol,
+        autopark::io::tpcap_solution::to_text(&s.solution_rows()),
+    )
+    .with_context(|| format!("writing {}", sol.display()))?;
     // The submission scored as TPCAP scores it (the rows as written, read back).
     let text = crate::files::read_text(&sol, "solution")?;
     let rows = autopark::io::tpcap_solution::parse(&text, &sol.display().to_string())?;

@@ -47,6 +47,18 @@ pub enum SolutionError {
     },
 }
 
+/// The submission's text: a `t,x,y,theta` header, then one row per sample, each number
+/// to 1e-10 (the steps of a spread steering jump, tens of micrometres long, are read
+/// from these differences: `planning::steer_spread`). The CLI's `solution.csv` and the
+/// Python package's `solution_csv` are both this text.
+pub fn to_text(rows: &[[f64; 4]]) -> String {
+    let mut out = String::from("t,x,y,theta\n");
+    for [t, x, y, th] in rows {
+        out.push_str(&format!("{t:.10},{x:.10},{y:.10},{th:.10}\n"));
+    }
+    out
+}
+
 /// Parses solution text; `file` names it in errors.
 pub fn parse(text: &str, file: &str) -> Result<Vec<Sample>, SolutionError> {
     let mut rows: Vec<Sample> = Vec::new();
@@ -128,6 +140,21 @@ mod tests {
         let s = parse("t,x,y,theta\n0.000,1,2,0.1\n0.050,1.1,2,0.1\n", "s.csv").unwrap();
         assert_eq!(s.len(), 2);
         assert_eq!(s[1].x, 1.1);
+    }
+
+    #[test]
+    fn the_text_written_reads_back_to_1e10() {
+        // A micro-step of 5e-5 m at 16 m from the origin: its length reads back to
+        // within 2e-10 m, 4e-6 of itself.
+        let rows = [
+            [0.0, -16.0199004975124, -13.5, 0.2],
+            [0.1, -16.0198504975124, -13.5, 0.2],
+        ];
+        let back = parse(&to_text(&rows), "s.csv").unwrap();
+        assert_eq!(back.len(), 2);
+        let ds = back[1].x - back[0].x;
+        assert!((ds - 5e-5).abs() < 2e-10, "{ds}");
+        assert!(to_text(&rows).starts_with("t,x,y,theta\n0.0000000000,-16.0199004975,"));
     }
 
     #[test]
