@@ -7,9 +7,14 @@ OUT is the folder `autopark tpcap --all DIR --out OUT` wrote (its tpcap.csv); TO
 the issue's baseline, the `t` column of the session-4 binary's solution.csv per case
 (d050663; default docs/figures/tpcap-today.csv: case 7 had none). Prints the markdown
 table and the totals over the cases both have: execution, its ratio to today's, and the
-planning median and maximum of this one run.
+planning median and maximum of this one run. Then where the time goes, from each case's
+trajectory.csv: the bound of its gear runs driven from rest to rest at TPCAP's 1 m/s^2
+and 2.5 m/s (`2 sqrt(L)`, or `L / 2.5 + 2.5` above 6.25 m, whatever the steering), the
+time standing (intervals under 1 mm: steering turned at a stop), and the rest (speed the
+steering rate caps).
 """
 import csv
+import math
 import os
 import statistics
 import sys
@@ -51,3 +56,35 @@ print(f"clean: {clean} of {len(rows)}")
 print(f"execution over the cases today's has: {ours:.1f} s of {base:.2f} s, {100 * ours / base:.1f} % (target 55 %: {0.55 * base:.1f} s)")
 if planning:
     print(f"planning (this run): median {statistics.median(planning):.1f} ms, max {max(planning):.1f} ms")
+
+
+def run_bound(length_m, v=2.5, a=1.0):
+    """Rest to rest over `length_m` at `a` and `v`, s."""
+    if length_m <= v * v / a:
+        return 2.0 * math.sqrt(length_m / a)
+    return length_m / v + v / a
+
+
+bound = standing = total = 0.0
+for r in rows:
+    path = os.path.join(out, r["case"], "trajectory.csv")
+    if r["case"] not in today or r["reached"] != "true" or not os.path.exists(path):
+        continue
+    traj = list(csv.DictReader(open(path)))
+    runs, run, gear = [], 0.0, traj[0]["gear"]
+    for p, q in zip(traj, traj[1:]):
+        ds = math.hypot(float(q["x"]) - float(p["x"]), float(q["y"]) - float(p["y"]))
+        if ds < 1e-3:
+            standing += float(q["t"]) - float(p["t"])
+        if q["gear"] != gear and ds > 0:
+            runs.append(run)
+            run, gear = 0.0, q["gear"]
+        run += ds
+    runs.append(run)
+    bound += sum(run_bound(x) for x in runs if x > 1e-6)
+    total += float(traj[-1]["t"])
+if total:
+    print(
+        f"where it goes: {total:.1f} s = runs from rest to rest {bound:.1f} s "
+        f"+ standing {standing:.1f} s + speed the steering rate caps {total - bound - standing:.1f} s"
+    )

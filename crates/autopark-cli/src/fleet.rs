@@ -75,12 +75,7 @@ pub fn print_fleet(r: &FleetRecord, out: &Path) {
     }
     println!("deadlocks   {}", r.deadlocks);
     println!("collisions  {}", r.collisions);
-    let through: Vec<&str> = r
-        .cars
-        .iter()
-        .filter(|c| c.out_through_cells)
-        .map(|c| c.id.as_str())
-        .collect();
+    let through = r.out_through_cells();
     if !through.is_empty() {
         println!(
             "way out     through the kernel's cells (hybrid A* found none): {}",

@@ -159,6 +159,18 @@ fn print_summary(s: &Solved, out: &Path) {
         s.planned.plan.stats.elapsed_ms
     );
     println!("margin        {:.3} m", s.planned.margins.other_m);
+    let st = &s.planned.plan.stats;
+    if st.escape_expansions > 0 {
+        println!(
+            "escape        searched way out of the goal: {} after {} expansions",
+            if st.escape_found {
+                "found"
+            } else {
+                "none within the budget (the search went on without it)"
+            },
+            st.escape_expansions
+        );
+    }
     let g = &s.planned.geometry;
     println!(
         "trajectory    {:.2} s, {:.2} m, {} runs smoothed ({} QP solves, {:.1} ms), {} as searched",

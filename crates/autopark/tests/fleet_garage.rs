@@ -121,13 +121,7 @@ fn clean_run(policy: Policy) {
     let l3 = r.cars.iter().find(|c| c.id == "L3").expect("L3");
     assert_eq!(l3.space.as_deref(), Some("R3S9"));
     // The fallback is counted: L3 alone went out through the cells.
-    let through: Vec<&str> = r
-        .cars
-        .iter()
-        .filter(|c| c.out_through_cells)
-        .map(|c| c.id.as_str())
-        .collect();
-    assert_eq!(through, ["L3"]);
+    assert_eq!(r.out_through_cells(), ["L3"]);
     // Cars go up the west aisle and into both parking aisles through the junctions.
     let aisles: BTreeSet<&str> = r
         .cars

@@ -48,6 +48,9 @@ fn the_tight_parallel_space_is_parked_through_the_searched_escape() {
     // The way in is the escape's many short runs, not a full-lock chain (at most 16).
     let runs = planned.plan.path.gear_runs();
     assert!(runs > 16, "{runs} gear runs");
+    // The searched escape ran and found the way out, and the plan says so.
+    assert!(planned.plan.stats.escape_found, "{:?}", planned.plan.stats);
+    assert!(planned.plan.stats.escape_expansions > 0);
     // Margins at which no way out exists are refused by the escape search, quickly.
     assert!(
         planned

@@ -124,6 +124,18 @@ pub struct FleetRecord {
     pub wall_ms: f64,
 }
 
+impl FleetRecord {
+    /// The cars that went out through the kernel's cells because hybrid A* found no way
+    /// out (the fallback, counted), in file order.
+    pub fn out_through_cells(&self) -> Vec<&str> {
+        self.cars
+            .iter()
+            .filter(|c| c.out_through_cells)
+            .map(|c| c.id.as_str())
+            .collect()
+    }
+}
+
 /// The `q` quantile (0..=1) of `values` by nearest rank; 0 for none.
 pub fn quantile(values: &[f64], q: f64) -> f64 {
     let mut v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();

@@ -45,8 +45,9 @@ pub fn step_m(offset_m: f64) -> f64 {
 /// The share of an interval its micro-steps may take.
 const MAX_SHARE: f64 = 0.25;
 
-/// `poses` and their intervals' gears and steering `iv`, with every jump larger than `threshold_rad` spread over
-/// micro-intervals of `step` metres at the start of the interval after it. The wheels
+/// `poses` and their intervals' gears and steering `iv`, with every jump larger than
+/// `threshold_rad` spread over micro-intervals of `step` metres at the start of the
+/// interval after it. The wheels
 /// are straight before the first interval, so a first interval's steering is a jump
 /// from zero. A jump is left as it is where its interval is too short to lend the steps
 /// their length, or where the rest of it would steer past `phi_cap_rad`. Returns the
@@ -60,9 +61,9 @@ pub(super) fn spread(
     phi_cap_rad: f64,
 ) -> (Vec<Pose>, Vec<Gear>) {
     let mut out_p = Vec::with_capacity(poses.len());
-    let mut out_iv = Vec::with_capacity(iv.len());
+    let mut gears = Vec::with_capacity(iv.len());
     let Some(first) = poses.first() else {
-        return (out_p, out_iv);
+        return (out_p, gears);
     };
     out_p.push(*first);
     for (k, &(gear, phi_k)) in iv.iter().enumerate() {
@@ -97,8 +98,8 @@ pub(super) fn spread(
             rows.clear();
         }
         rows.push(to);
-        out_iv.extend(std::iter::repeat_n(gear, rows.len()));
+        gears.extend(std::iter::repeat_n(gear, rows.len()));
         out_p.extend(rows);
     }
-    (out_p, out_iv)
+    (out_p, gears)
 }

@@ -11,7 +11,7 @@
 //! on a bicycle's polyline whose steering is implied by its heading.
 
 use super::steer_spread::spread;
-pub use super::trajectory::steer_between;
+use super::trajectory::steer_between;
 use super::trajectory::TrajectoryPoint;
 use crate::model::angle::wrap_pi;
 use crate::model::limits::Limits;

@@ -11,7 +11,8 @@
 //! every limit, since the search's own steering stays inside them.
 
 use super::smoother::{headings, smooth_run, Ends, SmoothError, StopRamp, Weights, MIN_ROWS};
-use super::time_profile::{steer_between, time_runs, HEADROOM};
+use super::time_profile::{time_runs, HEADROOM};
+use super::trajectory::steer_between;
 use super::trajectory::Trajectory;
 use crate::collision::ValidityChecker;
 use crate::model::angle::wrap_pi;

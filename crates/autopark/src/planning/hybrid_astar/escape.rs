@@ -138,7 +138,8 @@ type StepKey = (i64, i64, i64, bool, i8);
 /// The quickest way out over moves of [`SEARCH_STEP_M`] at full lock either way or
 /// straight, each checked against the margins by conservative advancement, until the
 /// footprint has `escape_clearance_m` of clearance (uniform-cost search; ties broken by
-/// insertion, so it is deterministic). `Ok(None)` when the expansion budget runs out,
+/// insertion, so it is deterministic), with the expansions it took. No escape when the
+/// expansion budget runs out,
 /// [`PlanError::NoEscape`] when every way within the gear changes allowed was tried: the
 /// goal cannot be left, so not reached, at this resolution and these margins, and the
 /// search says so at once rather than after its whole budget.
@@ -147,7 +148,7 @@ pub(super) fn searched(
     goal: Pose,
     kappa: f64,
     o: &HybridOptions,
-) -> Result<Option<Escape>, PlanError> {
+) -> Result<(Option<Escape>, usize), PlanError> {
     let key = |p: Pose, g: Gear, st: i8| -> StepKey {
         (
             (p.x / CELL_M).round() as i64,
@@ -186,11 +187,11 @@ pub(super) fn searched(
             continue;
         }
         if expansions >= SEARCH_MAX_EXPANSIONS {
-            return Ok(None);
+            return Ok((None, expansions));
         }
         expansions += 1;
         if checker.slack(pose).slack_m >= o.escape_clearance_m {
-            return Ok(Some(escape_from(&steps, node, kappa, o)));
+            return Ok((Some(escape_from(&steps, node, kappa, o)), expansions));
         }
         for g in [Gear::Forward, Gear::Reverse] {
             let change = node != 0 && g != gear;

@@ -165,6 +165,14 @@ pub struct PlanStats {
     pub cost: f64,
     /// Smallest clearance over the margins along the plan, metres.
     pub min_clearance_m: f64,
+    /// Expansions of the searched escape from a tight goal (`escape.rs`), 0 when it did
+    /// not run.
+    #[serde(default)]
+    pub escape_expansions: usize,
+    /// Whether it found a way out; false with expansions means it gave up on its budget
+    /// and the search went on without it.
+    #[serde(default)]
+    pub escape_found: bool,
 }
 
 /// A plan: the path from start to goal and how it was found.

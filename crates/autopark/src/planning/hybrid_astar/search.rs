@@ -210,7 +210,9 @@ impl<'a> Search<'a> {
                 && self.opts.escape_moves > 0
                 && self.checker.slack(self.goal).slack_m < SEARCH_BELOW_M
             {
-                let found = searched(&self.checker, self.goal, self.kappa, self.opts)?;
+                let (found, n) = searched(&self.checker, self.goal, self.kappa, self.opts)?;
+                self.stats.escape_expansions = n;
+                self.stats.escape_found = found.is_some();
                 self.escapes.extend(found);
             }
             if let Some(plan) = self.analytic(item.node, node)? {
