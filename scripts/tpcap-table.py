@@ -7,7 +7,8 @@ OUT is the folder `autopark tpcap --all DIR --out OUT` wrote (its tpcap.csv); TO
 the issue's baseline, the `t` column of the session-4 binary's solution.csv per case
 (d050663; default docs/figures/tpcap-today.csv: case 7 had none). Prints the markdown
 table and the totals over the cases both have: execution, its ratio to today's, and the
-planning median and maximum of this one run. Then where the time goes, from each case's
+planning median and maximum of this one run (search, smoothing and the time-optimal
+refinement; the `refined` column says whether the refinement was kept, or why not). Then where the time goes, from each case's
 trajectory.csv: the bound of its gear runs driven from rest to rest at TPCAP's 1 m/s^2
 and 2.5 m/s (`2 sqrt(L)`, or `L / 2.5 + 2.5` above 6.25 m, whatever the steering), the
 time standing (intervals under 1 mm: steering turned at a stop), and the rest (speed the
@@ -26,15 +27,15 @@ today = {r["case"]: float(r["execution_s"]) for r in csv.DictReader(open(today_f
 rows = list(csv.DictReader(open(os.path.join(out, "tpcap.csv"))))
 rows.sort(key=lambda r: int("".join(c for c in r["case"] if c.isdigit()) or 0))
 
-print("| case | reached, collision frames, limits | execution s (today's) | planning ms (search + smoothing) | TPCAP cost | gear changes | runs kept as searched |")
-print("|---|---|---|---|---|---|---|")
+print("| case | reached, collision frames, limits | execution s (today's) | planning ms (search + smoothing and refinement) | TPCAP cost | gear changes | runs kept as searched | refined |")
+print("|---|---|---|---|---|---|---|---|")
 clean = 0
 ours = base = 0.0
 planning = []
 for r in rows:
     name = r["case"]
     if r["reached"] != "true":
-        print(f"| {name} | not solved: {r['error']} | | | | | |")
+        print(f"| {name} | not solved: {r['error']} | | | | | | |")
         continue
     ok = r["collision_frames"] == "0" and not r["exceeded"]
     clean += ok
@@ -49,7 +50,8 @@ for r in rows:
     print(
         f"| {name} | yes, {r['collision_frames']}, {limits} | {t:.2f} ({was_s}) | "
         f"{float(r['planning_ms']):.1f} ({float(r['search_ms']):.1f} + {float(r['smoothing_ms']):.1f}) | "
-        f"{float(r['cost']):.1f} | {r['gear_changes']} | {r['runs_as_searched']} |"
+        f"{float(r['cost']):.1f} | {r['gear_changes']} | {r['runs_as_searched']} | "
+        f"{'yes' if r.get('refined', '') == 'kept' else 'no: ' + r.get('refined', '')} |"
     )
 print()
 print(f"clean: {clean} of {len(rows)}")
@@ -76,9 +78,10 @@ for r in rows:
         ds = math.hypot(float(q["x"]) - float(p["x"]), float(q["y"]) - float(p["y"]))
         if ds < 1e-3:
             standing += float(q["t"]) - float(p["t"])
-        if q["gear"] != gear and ds > 0:
+        # A row's gear is the one of the interval it starts.
+        if p["gear"] != gear:
             runs.append(run)
-            run, gear = 0.0, q["gear"]
+            run, gear = 0.0, p["gear"]
         run += ds
     runs.append(run)
     bound += sum(run_bound(x) for x in runs if x > 1e-6)

@@ -35,9 +35,12 @@ pub struct Args {
     /// Seed of the plant's noise.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Time the search path as it is, without the smoothing QP.
+    /// Time the search path as it is, without the smoothing QP (nor the refinement).
     #[arg(long)]
     pub no_smooth: bool,
+    /// Keep the smoothed path as timed, without the time-optimal refinement.
+    #[arg(long)]
+    pub no_refine: bool,
     #[command(flatten)]
     pub limits: crate::common::LimitsArgs,
 }
@@ -84,6 +87,9 @@ fn options(a: &Args) -> Result<SolveOptions> {
     opts.plant_seed = a.seed;
     opts.timing.limits = a.limits.limits()?;
     opts.timing.smooth = !a.no_smooth;
+    if a.no_refine || a.no_smooth {
+        opts.timing.time_optimal = None;
+    }
     Ok(opts)
 }
 
@@ -183,6 +189,15 @@ fn print_summary(s: &Solved, out: &Path) {
     );
     for why in &g.runs_as_searched {
         println!("fallback      {why}: the search's geometry is kept");
+    }
+    if let Some(r) = &g.refined {
+        println!(
+            "refined       {:.2} s -> {:.2} s in {} SCP iterations (time scale {:.4})",
+            r.from_s, r.to_s, r.iterations, r.time_scale
+        );
+    }
+    if let Some(why) = &g.refine_failed {
+        println!("fallback      refinement not kept ({why}): the smoothed path as timed");
     }
     for (m, why) in &s.planned.failed_attempts {
         println!("fallback      margin {:.3} m failed: {why}", m.other_m);

@@ -21,6 +21,8 @@ struct Row {
     gear_changes: usize,
     exceeded: String,
     runs_as_searched: usize,
+    /// `kept`, `off`, or why the refinement was not kept.
+    refined: String,
     error: String,
 }
 
@@ -81,6 +83,14 @@ pub fn run(dir: &Path, opts: &SolveOptions, out: &Path) -> Result<()> {
                     .collect::<Vec<_>>()
                     .join(" "),
                 runs_as_searched: s.planned.geometry.runs_as_searched.len(),
+                refined: match (
+                    &s.planned.geometry.refined,
+                    &s.planned.geometry.refine_failed,
+                ) {
+                    (Some(_), _) => "kept".to_string(),
+                    (None, Some(why)) => why.clone(),
+                    (None, None) => "off".to_string(),
+                },
                 error: String::new(),
             },
             Err(e) => Row {
@@ -96,6 +106,7 @@ pub fn run(dir: &Path, opts: &SolveOptions, out: &Path) -> Result<()> {
                 gear_changes: 0,
                 exceeded: String::new(),
                 runs_as_searched: 0,
+                refined: String::new(),
                 error: format!("{e:#}"),
             },
         };

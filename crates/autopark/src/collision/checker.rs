@@ -7,6 +7,7 @@
 
 use super::swept::{sweep_segment, Contact, CONTACT_TOLERANCE_M};
 use super::world::Slack;
+use crate::model::angle::wrap_pi;
 use crate::model::path::{Path, Segment};
 use crate::model::scenario::Scenario;
 use crate::model::vehicle::{Pose, Vehicle};
@@ -95,6 +96,31 @@ impl<'a> ValidityChecker<'a> {
             min_slack = min_slack.min(self.check_segment(seg, k)?);
         }
         Ok(min_slack)
+    }
+
+    /// The first of `rows` whose interval, replayed as the TPCAP evaluator replays it
+    /// (position and heading interpolated linearly) and sampled every `step_m`, breaks
+    /// the margins; the last row itself is checked too.
+    pub fn first_replayed_contact(&self, rows: &[Pose], step_m: f64) -> Option<usize> {
+        for (i, w) in rows.windows(2).enumerate() {
+            let (a, b) = (w[0], w[1]);
+            let dth = wrap_pi(b.theta - a.theta);
+            let n = (((b.position() - a.position()).length() / step_m).ceil() as usize).max(1);
+            for j in 0..n {
+                let u = j as f64 / n as f64;
+                let p = Pose::new(
+                    a.x + u * (b.x - a.x),
+                    a.y + u * (b.y - a.y),
+                    a.theta + u * dth,
+                );
+                if !self.is_valid(p) {
+                    return Some(i);
+                }
+            }
+        }
+        rows.last()
+            .filter(|p| !self.is_valid(**p))
+            .map(|_| rows.len() - 1)
     }
 
     /// What the obstacle of a contact is, in words.

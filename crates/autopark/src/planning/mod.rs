@@ -8,6 +8,7 @@ pub mod route;
 pub mod rs_path;
 pub mod smoother;
 pub mod steer_spread;
+pub mod time_optimal;
 pub mod time_profile;
 pub mod timed_path;
 pub mod trajectory;

@@ -15,7 +15,6 @@ use super::time_profile::{time_runs, HEADROOM};
 use super::trajectory::steer_between;
 use super::trajectory::Trajectory;
 use crate::collision::ValidityChecker;
-use crate::model::angle::wrap_pi;
 use crate::model::limits::Limits;
 use crate::model::path::{Gear, Path, Segment};
 use crate::model::vehicle::{Pose, Vehicle};
@@ -46,6 +45,9 @@ pub struct TimingOptions {
     /// steering jumps are spread over longer steps there, or not at all
     /// ([`super::steer_spread::step_m`]).
     pub output_offset_m: f64,
+    /// The time-optimal refinement of the timed result ([`super::time_optimal`]); none:
+    /// the smoothed path timed as it is.
+    pub time_optimal: Option<super::time_optimal::Options>,
 }
 
 impl Default for TimingOptions {
@@ -59,6 +61,7 @@ impl Default for TimingOptions {
             check_step_m: 0.01,
             max_solves: 12,
             output_offset_m: 0.0,
+            time_optimal: None,
         }
     }
 }
@@ -72,6 +75,10 @@ pub struct Geometry {
     pub runs_as_searched: Vec<String>,
     /// QP solves over all runs.
     pub qp_solves: usize,
+    /// The time-optimal refinement, when it ran and was kept.
+    pub refined: Option<super::time_optimal::Stats>,
+    /// Why the refinement was not kept, when it ran and was not.
+    pub refine_failed: Option<String>,
 }
 
 /// Narrowest corridor, m: a box of zero width makes the QP's interior empty, which an
@@ -96,26 +103,82 @@ pub fn search_vehicle(vehicle: &Vehicle, limits: &Limits) -> Vehicle {
 /// Times `path` for `vehicle` in `world` under `opts`: smoothed twice, with and without
 /// the curvature ramps at the stops ([`StopRamp`]), and the faster kept (a ramp lets
 /// the steering turn while the car brakes, but it also bends the run, and which wins
-/// depends on the room there is).
+/// depends on the room there is). With the time-optimal refinement on, smoothed once,
+/// without ramps, and refined: the refinement decides how the steering turns at the
+/// stops, and the second smoothing made no difference to what it returns (19 TPCAP
+/// cases 270.2 s with it, 270.3 s without) at twice the cost.
 pub fn timed(
     path: &Path,
     world: &World,
     vehicle: &Vehicle,
     opts: &TimingOptions,
 ) -> (Trajectory, Geometry) {
-    let (a, ga) = timed_with(path, world, vehicle, opts, true);
-    if !opts.smooth {
-        return (a, ga);
-    }
-    let (b, gb) = timed_with(path, world, vehicle, opts, false);
-    let solves = ga.qp_solves + gb.qp_solves;
-    let (t, mut g) = if b.duration_s() < a.duration_s() {
-        (b, gb)
+    let (t, g) = if opts.smooth && opts.time_optimal.is_some() {
+        timed_with(path, world, vehicle, opts, false)
+    } else if opts.smooth {
+        let (a, ga) = timed_with(path, world, vehicle, opts, true);
+        let (b, gb) = timed_with(path, world, vehicle, opts, false);
+        let solves = ga.qp_solves + gb.qp_solves;
+        let (t, mut g) = if b.duration_s() < a.duration_s() {
+            (b, gb)
+        } else {
+            (a, ga)
+        };
+        g.qp_solves = solves;
+        (t, g)
     } else {
-        (a, ga)
+        timed_with(path, world, vehicle, opts, true)
     };
-    g.qp_solves = solves;
-    (t, g)
+    match &opts.time_optimal {
+        Some(o) => refined(t, g, world, vehicle, opts, o),
+        None => (t, g),
+    }
+}
+
+/// `t` refined ([`super::time_optimal::refine`]) when that succeeds and is faster; the
+/// outcome either way in the geometry.
+fn refined(
+    t: Trajectory,
+    mut g: Geometry,
+    world: &World,
+    vehicle: &Vehicle,
+    opts: &TimingOptions,
+    o: &super::time_optimal::Options,
+) -> (Trajectory, Geometry) {
+    let checker = ValidityChecker::new(vehicle, world, Margins::uniform(opts.check_margin_m));
+    let offset_floor = 1e3 * opts.output_offset_m * f64::EPSILON;
+    // A far frame prints coordinates with errors of up to `offset_floor` m: chords and
+    // steps stay long enough that the evaluator's differences of them do not magnify
+    // those past the limits' margin (steps of 0.05 s keep its second differences of
+    // 1e-6 m under 1e-3 m/s^2).
+    let far = offset_floor > o.min_chord_m;
+    let o = super::time_optimal::Options {
+        min_chord_m: o.min_chord_m.max(offset_floor),
+        min_step_s: if far {
+            o.min_step_s.max(0.05)
+        } else {
+            o.min_step_s
+        },
+        ..o.clone()
+    };
+    match super::time_optimal::refine(&t, &checker, vehicle, &opts.limits, &o) {
+        Ok((r, stats)) if r.duration_s() < t.duration_s() => {
+            g.refined = Some(stats);
+            (r, g)
+        }
+        Ok((r, _)) => {
+            g.refine_failed = Some(format!(
+                "no faster: {:.3} s against {:.3} s",
+                r.duration_s(),
+                t.duration_s()
+            ));
+            (t, g)
+        }
+        Err(e) => {
+            g.refine_failed = Some(e.to_string());
+            (t, g)
+        }
+    }
 }
 
 fn timed_with(
@@ -176,29 +239,6 @@ fn resample(seg: &Segment, ds_m: f64) -> (Vec<Pose>, f64) {
         .filter_map(|i| seg.pose_at(len * i as f64 / n as f64))
         .collect();
     (rows, len / n as f64)
-}
-
-/// The first row whose interval, replayed, breaks the margin.
-pub fn first_contact(rows: &[Pose], checker: &ValidityChecker, step_m: f64) -> Option<usize> {
-    for (i, w) in rows.windows(2).enumerate() {
-        let (a, b) = (w[0], w[1]);
-        let dth = wrap_pi(b.theta - a.theta);
-        let n = (((b.position() - a.position()).length() / step_m).ceil() as usize).max(1);
-        for j in 0..n {
-            let u = j as f64 / n as f64;
-            let p = Pose::new(
-                a.x + u * (b.x - a.x),
-                a.y + u * (b.y - a.y),
-                a.theta + u * dth,
-            );
-            if !checker.is_valid(p) {
-                return Some(i);
-            }
-        }
-    }
-    rows.last()
-        .filter(|p| !checker.is_valid(**p))
-        .map(|_| rows.len() - 1)
 }
 
 /// The largest steering the rows ask for between two of them, and where.
@@ -300,7 +340,7 @@ fn smooth_segment(
             last = format!("steering {phi:.4} rad at row {at}");
             continue;
         }
-        match first_contact(&rows, checker, opts.check_step_m) {
+        match checker.first_replayed_contact(&rows, opts.check_step_m) {
             None => {
                 let end_kappa = ends
                     .end_kappa

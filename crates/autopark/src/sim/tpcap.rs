@@ -227,7 +227,11 @@ impl Default for SolveOptions {
             fallback_after_expansions: 30_000,
             plant: crate::model::plant::PlantParams::ideal(),
             plant_seed: 0,
-            timing: crate::planning::timed_path::TimingOptions::default(),
+            // TPCAP scores time: the smoothed path is refined for it.
+            timing: crate::planning::timed_path::TimingOptions {
+                time_optimal: Some(crate::planning::time_optimal::Options::default()),
+                ..crate::planning::timed_path::TimingOptions::default()
+            },
         }
     }
 }

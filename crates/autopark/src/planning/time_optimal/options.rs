@@ -1,0 +1,65 @@
+//! What the refinement may do, and its bounds.
+
+use serde::{Deserialize, Serialize};
+
+/// Settings of the refinement.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Options {
+    /// About how long each interval of the given trajectory becomes, s: each run is
+    /// resampled at equal distances into that many intervals, at least [`MIN_STEPS`].
+    pub step_s: f64,
+    /// Most SCP iterations.
+    pub max_iterations: usize,
+    /// First trust radius of a row's position, m.
+    pub trust_m: f64,
+    /// First trust radius of a row's heading, rad.
+    pub trust_rad: f64,
+    /// First trust radius of an interval's curvature, 1/m.
+    pub trust_kappa: f64,
+    /// Factor of the trust radii per iteration while time is won.
+    pub trust_shrink: f64,
+    /// Iterations before the trust region is shrunk fast (also once time stalls).
+    pub gain_iterations: usize,
+    /// Factor of the trust radii per iteration after that, until the kinematics settle.
+    pub settle_shrink: f64,
+    /// Share of every limit the optimiser keeps (the rest absorbs what linearisation
+    /// leaves and the printed digits).
+    pub limit_fraction: f64,
+    /// Clearance over the checker's margins the motion keeps, m.
+    pub clearance_m: f64,
+    /// Smallest |chord| of an interval, m: an interval with no motion has no steering
+    /// the evaluator can read (it keeps the last one).
+    pub min_chord_m: f64,
+    /// Most rows: a longer trajectory is resampled at coarser steps.
+    pub max_rows: usize,
+    /// Shortest time step, s: the evaluator divides the rows' differences by it twice,
+    /// so a shorter one magnifies the digits the rows are printed with.
+    pub min_step_s: f64,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            step_s: 0.3,
+            max_iterations: 20,
+            trust_m: 0.8,
+            trust_rad: 0.2,
+            trust_kappa: 0.1,
+            trust_shrink: 0.8,
+            gain_iterations: 4,
+            settle_shrink: 0.2,
+            limit_fraction: 0.99,
+            clearance_m: 0.002,
+            min_chord_m: 1e-3,
+            min_step_s: 0.02,
+            max_rows: 160,
+        }
+    }
+}
+
+/// Fewest time steps of a run.
+pub const MIN_STEPS: usize = 3;
+
+/// Most rows of a refined trajectory (the QP grows with them).
+pub const MAX_ROWS: usize = 2_000;

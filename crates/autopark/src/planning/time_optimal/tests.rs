@@ -1,0 +1,219 @@
+//! The refinement against closed forms (the trapezoid and triangle of a run from rest
+//! to rest), a cusp's steering reversal, and a post it must not cut through.
+
+use super::*;
+use crate::model::path::Gear;
+use crate::model::path::Segment;
+use crate::model::world::{Margins, Obstacle, ObstacleId, ObstacleKind, World};
+use crate::planning::time_profile::time_runs;
+use glam::DVec2;
+
+fn car() -> Vehicle {
+    crate::sim::tpcap::tpcap_vehicle()
+}
+
+fn timed(runs: &[(Gear, Vec<Pose>)]) -> Trajectory {
+    Trajectory {
+        points: time_runs(runs, car().wheelbase, &Limits::default(), 1.0),
+    }
+}
+
+fn poses(seg: &Segment) -> Vec<Pose> {
+    seg.points.iter().map(|p| p.pose).collect()
+}
+
+/// Every limit kept, on the rows as the evaluator reads them.
+fn assert_within_limits(t: &Trajectory) {
+    let (v, a, phi, om) = t.peaks();
+    let l = Limits::default();
+    assert!(v <= l.v_mps && a <= l.a_mps2, "v {v} a {a}");
+    assert!(
+        phi <= l.phi_rad && om <= l.omega_rad_s,
+        "phi {phi} omega {om}"
+    );
+}
+
+#[test]
+fn a_long_line_refines_to_the_trapezoid_time() {
+    // 20 m from rest to rest at 0.99 of 2.5 m/s and 1 m/s^2: 20 / 2.475 + 2.475 /
+    // 0.99 = 10.581 s, and never under the 10.5 s of the full limits. The timed
+    // path takes the same already; what matters is that the refinement, which
+    // starts from a slowed copy (every step doubled), finds it again.
+    let line = Segment::line(Pose::new(0.0, 0.0, 0.0), 20.0, Gear::Forward, 0.1);
+    let mut slow = timed(&[(Gear::Forward, poses(&line))]);
+    for p in &mut slow.points {
+        p.t_s *= 2.0;
+    }
+    let world = World::default();
+    let checker = ValidityChecker::contact(&car(), &world);
+    let (t, stats) = refine(
+        &slow,
+        &checker,
+        &car(),
+        &Limits::default(),
+        &Options::default(),
+    )
+    .unwrap();
+    let d = t.duration_s();
+    assert!((10.5..=10.581 * 1.01).contains(&d), "{d} s, {stats:?}");
+    assert_within_limits(&t);
+    let end = t.points.last().unwrap().pose();
+    assert!(end.position().distance(DVec2::new(20.0, 0.0)) < 1e-6);
+}
+
+/// Each gear run's length, from the rows (a row's gear is its interval's).
+fn run_lengths(t: &Trajectory) -> Vec<f64> {
+    let mut out = vec![0.0];
+    for w in t.points.windows(2) {
+        if w[0].gear != t.points[0].gear && out.len() == 1 {
+            out.push(0.0);
+        }
+        let n = out.len();
+        out[n - 1] += w[1].pose().position().distance(w[0].pose().position());
+    }
+    out
+}
+
+/// Rest to rest over `l` m at `a` m/s^2 and `v` m/s.
+fn rest_to_rest(l: f64, v: f64, a: f64) -> f64 {
+    if l <= v * v / a {
+        2.0 * (l / a).sqrt()
+    } else {
+        l / v + v / a
+    }
+}
+
+#[test]
+fn a_cusp_stops_the_car_and_each_run_is_driven_in_its_rest_to_rest_time() {
+    // 6 m forward, 3 m back to (3, 0). The gear runs stay (one cusp); the refinement
+    // may shorten them (the goal only needs 3 m forward), but each is then driven in
+    // no less than its rest-to-rest time at the full limits and within 2 % of it at
+    // the 0.99 the optimiser keeps: time-optimal on the geometry it chose.
+    let a = Segment::line(Pose::new(0.0, 0.0, 0.0), 6.0, Gear::Forward, 0.1);
+    let b = Segment::line(a.end().unwrap(), 3.0, Gear::Reverse, 0.1);
+    let init = timed(&[(Gear::Forward, poses(&a)), (Gear::Reverse, poses(&b))]);
+    let world = World::default();
+    let checker = ValidityChecker::contact(&car(), &world);
+    let (t, _) = refine(
+        &init,
+        &checker,
+        &car(),
+        &Limits::default(),
+        &Options::default(),
+    )
+    .unwrap();
+    assert_eq!(t.gear_changes(), 1);
+    let lengths = run_lengths(&t);
+    assert_eq!(lengths.len(), 2);
+    // The evaluator's differences allow a run of an odd number K of steps h a h^2 / 4
+    // more than the continuous triangle (sum of v_k h over a peak held for one
+    // step: a h^2 (K^2 + 1) / 4 against a (K h)^2 / 4), so the lower bound is taken
+    // on the length less that.
+    let h_max = t
+        .points
+        .windows(2)
+        .fold(0.0f64, |m, w| m.max(w[1].t_s - w[0].t_s));
+    let low: f64 = lengths
+        .iter()
+        .map(|&l| rest_to_rest((l - h_max * h_max / 4.0).max(0.0), 2.5, 1.0))
+        .sum();
+    let kept: f64 = lengths.iter().map(|&l| rest_to_rest(l, 2.475, 0.99)).sum();
+    let d = t.duration_s();
+    assert!(d >= low && d <= 1.02 * kept, "{d} s for runs {lengths:?}");
+    assert!(d < init.duration_s());
+    let cusp = t.points.iter().find(|p| p.gear == Gear::Reverse).unwrap();
+    assert_eq!(cusp.v_mps, 0.0);
+    assert_within_limits(&t);
+}
+
+#[test]
+fn a_steering_reversal_at_a_cusp_turns_while_the_car_moves() {
+    // Left lock forward, right lock in reverse (3 m each): timed on the fixed path
+    // the wheels turn 1.222 rad standing at the cusp (2.456 s). The refinement
+    // bends the ends of both runs so that they turn while the car brakes and
+    // starts: it is faster by more than half of that standing time.
+    let a = Segment::arc(Pose::new(0.0, 0.0, 0.0), 0.25, 3.0, Gear::Forward, 0.1);
+    let b = Segment::arc(a.end().unwrap(), -0.25, 3.0, Gear::Reverse, 0.1);
+    let runs = [(Gear::Forward, poses(&a)), (Gear::Reverse, poses(&b))];
+    let init = Trajectory {
+        points: time_runs(
+            &runs,
+            car().wheelbase,
+            &Limits::default(),
+            crate::planning::steer_spread::STEP_M,
+        ),
+    };
+    let world = World::default();
+    let checker = ValidityChecker::contact(&car(), &world);
+    let (t, _) = refine(
+        &init,
+        &checker,
+        &car(),
+        &Limits::default(),
+        &Options::default(),
+    )
+    .unwrap();
+    let saved = init.duration_s() - t.duration_s();
+    assert!(
+        saved > 0.5 * 2.456,
+        "saved {saved} s of {}",
+        init.duration_s()
+    );
+    assert_within_limits(&t);
+    let goal = init.points.last().unwrap().pose();
+    let end = t.points.last().unwrap().pose();
+    assert!(end.position().distance(goal.position()) < 1e-3);
+    assert!((end.theta - goal.theta).abs() < 1e-3);
+}
+
+#[test]
+fn a_post_inside_a_detour_is_kept_at_the_margin() {
+    // The path swerves left round a post and back (four 3 m arcs of curvature
+    // 0.2): the post stands under the apex, 0.15 m from the car's right side. A
+    // faster trajectory straightens the swerve, and through the post were it not
+    // for the boxes; with them it keeps the checker's margin on the replayed motion
+    // (refine checks that itself and fails otherwise).
+    let s0 = Pose::new(0.0, 0.0, 0.0);
+    let k = 0.2;
+    let arcs = [k, -k, -k, k];
+    let mut rows = vec![s0];
+    let mut at = s0;
+    for kappa in arcs {
+        let seg = Segment::arc(at, kappa, 3.0, Gear::Forward, 0.1);
+        rows.extend(poses(&seg).into_iter().skip(1));
+        at = seg.end().unwrap();
+    }
+    let apex = rows
+        .iter()
+        .copied()
+        .fold(s0, |m, p| if p.y > m.y { p } else { m });
+    let half = 0.5 * car().width;
+    let post = Obstacle {
+        id: ObstacleId::Named("post".into()),
+        kind: ObstacleKind::Other,
+        polygon: crate::geometry::Polygon::rect(
+            DVec2::new(apex.x + 0.5, -3.0),
+            DVec2::new(apex.x + 0.7, apex.y - half - 0.15),
+        )
+        .unwrap(),
+    };
+    let world = World {
+        boundary: None,
+        obstacles: vec![post],
+    };
+    let checker = ValidityChecker::new(&car(), &world, Margins::uniform(0.05));
+    let init = timed(&[(Gear::Forward, rows.clone())]);
+    assert_eq!(checker.first_replayed_contact(&rows, 0.005), None);
+    let (t, _) = refine(
+        &init,
+        &checker,
+        &car(),
+        &Limits::default(),
+        &Options::default(),
+    )
+    .unwrap();
+    assert!(t.duration_s() < init.duration_s());
+    let out: Vec<Pose> = t.points.iter().map(|p| p.pose()).collect();
+    assert_eq!(checker.first_replayed_contact(&out, 0.005), None);
+    assert_within_limits(&t);
+}
