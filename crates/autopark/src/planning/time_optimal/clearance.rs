@@ -42,9 +42,12 @@ fn swept_clearance(
 ) -> f64 {
     let reach = (b.position() - a.position()).length() + rho * (b.theta - a.theta).abs();
     let near = ca.min(cb);
-    // Halving costs a clearance query; stop once the loss is a tenth of what is there
-    // (or 5 mm).
-    if 0.5 * reach <= (0.1 * near).max(0.005) || depth >= 6 {
+    // Halving costs a clearance query; stop once the loss is a tenth of what is there,
+    // or 5 mm where 5 mm is still left, or 1 mm (a row with no clearance left cannot
+    // move, and a tight spot's rows need what there is).
+    let loss = 0.5 * reach;
+    if loss <= 0.1 * near || (loss <= 0.005 && near - loss >= 0.005) || loss <= 0.001 || depth >= 9
+    {
         return near - 0.5 * reach;
     }
     let mid = Pose::new(
