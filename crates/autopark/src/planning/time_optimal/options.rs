@@ -26,7 +26,11 @@ pub struct Options {
     /// Share of every limit the optimiser keeps (the rest absorbs what linearisation
     /// leaves and the printed digits).
     pub limit_fraction: f64,
-    /// Clearance over the checker's margins the motion keeps, m.
+    /// Clearance over the checker's margins the motion keeps where it has it, m: a
+    /// row with less may still move by half of what it has. What the car has to spare
+    /// for tracking: with 0.1 m, 12 of the 20 TPCAP cases' closed-loop drives on the
+    /// realistic car park and 4 touch; with 2 mm, 5 and 10 (the smoothed trajectories:
+    /// 9 and 3), for 2 s more over 19 cases (270.9 s against 268.9 s).
     pub clearance_m: f64,
     /// Smallest |chord| of an interval, m: an interval with no motion has no steering
     /// the evaluator can read (it keeps the last one).
@@ -50,7 +54,7 @@ impl Default for Options {
             gain_iterations: 4,
             settle_shrink: 0.2,
             limit_fraction: 0.99,
-            clearance_m: 0.002,
+            clearance_m: 0.1,
             min_chord_m: 1e-3,
             min_step_s: 0.02,
             max_rows: 160,
