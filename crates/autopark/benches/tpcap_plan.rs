@@ -1,7 +1,7 @@
-//! TPCAP planning as the competition scores it: hybrid A*, smoothing QP and timing
-//! (`sim::tpcap::plan_case`), per case, release, one core. The three shipped cases are
-//! embedded; `TPCAP_DIR=folder` adds every `Case*.csv` there (e.g. all 20 preliminary
-//! cases, fetched beside the project).
+//! TPCAP planning as the competition scores it: hybrid A*, smoothing QP, timing and the
+//! time-optimal refinement (`sim::tpcap::plan_case`), per case, release, one core. The
+//! three shipped cases are embedded; `TPCAP_DIR=folder` adds every `Case*.csv` there
+//! (e.g. all 20 preliminary cases, fetched beside the project).
 
 mod common;
 use autopark::io::tpcap_csv::parse;
