@@ -22,6 +22,24 @@ fn poses(seg: &Segment) -> Vec<Pose> {
     seg.points.iter().map(|p| p.pose).collect()
 }
 
+/// `init` refined with the default options, among `checker`'s obstacles.
+fn refine_in(init: &Trajectory, checker: &ValidityChecker) -> (Trajectory, Stats) {
+    refine(
+        init,
+        checker,
+        &car(),
+        &Limits::default(),
+        &Options::default(),
+    )
+    .unwrap()
+}
+
+/// `init` refined where there is nothing to touch.
+fn refine_free(init: &Trajectory) -> (Trajectory, Stats) {
+    let world = World::default();
+    refine_in(init, &ValidityChecker::contact(&car(), &world))
+}
+
 /// Every limit kept, on the rows as the evaluator reads them.
 fn assert_within_limits(t: &Trajectory) {
     let (v, a, phi, om) = t.peaks();
@@ -44,16 +62,7 @@ fn a_long_line_refines_to_the_trapezoid_time() {
     for p in &mut slow.points {
         p.t_s *= 2.0;
     }
-    let world = World::default();
-    let checker = ValidityChecker::contact(&car(), &world);
-    let (t, stats) = refine(
-        &slow,
-        &checker,
-        &car(),
-        &Limits::default(),
-        &Options::default(),
-    )
-    .unwrap();
+    let (t, stats) = refine_free(&slow);
     let d = t.duration_s();
     assert!((10.5..=10.581 * 1.01).contains(&d), "{d} s, {stats:?}");
     assert_within_limits(&t);
@@ -92,16 +101,7 @@ fn a_cusp_stops_the_car_and_each_run_is_driven_in_its_rest_to_rest_time() {
     let a = Segment::line(Pose::new(0.0, 0.0, 0.0), 6.0, Gear::Forward, 0.1);
     let b = Segment::line(a.end().unwrap(), 3.0, Gear::Reverse, 0.1);
     let init = timed(&[(Gear::Forward, poses(&a)), (Gear::Reverse, poses(&b))]);
-    let world = World::default();
-    let checker = ValidityChecker::contact(&car(), &world);
-    let (t, _) = refine(
-        &init,
-        &checker,
-        &car(),
-        &Limits::default(),
-        &Options::default(),
-    )
-    .unwrap();
+    let (t, _) = refine_free(&init);
     assert_eq!(t.gear_changes(), 1);
     let lengths = run_lengths(&t);
     assert_eq!(lengths.len(), 2);
@@ -143,16 +143,7 @@ fn a_steering_reversal_at_a_cusp_turns_while_the_car_moves() {
             crate::planning::steer_spread::STEP_M,
         ),
     };
-    let world = World::default();
-    let checker = ValidityChecker::contact(&car(), &world);
-    let (t, _) = refine(
-        &init,
-        &checker,
-        &car(),
-        &Limits::default(),
-        &Options::default(),
-    )
-    .unwrap();
+    let (t, _) = refine_free(&init);
     let saved = init.duration_s() - t.duration_s();
     assert!(
         saved > 0.5 * 2.456,
@@ -204,14 +195,7 @@ fn a_post_inside_a_detour_is_kept_at_the_margin() {
     let checker = ValidityChecker::new(&car(), &world, Margins::uniform(0.05));
     let init = timed(&[(Gear::Forward, rows.clone())]);
     assert_eq!(checker.first_replayed_contact(&rows, 0.005), None);
-    let (t, _) = refine(
-        &init,
-        &checker,
-        &car(),
-        &Limits::default(),
-        &Options::default(),
-    )
-    .unwrap();
+    let (t, _) = refine_in(&init, &checker);
     assert!(t.duration_s() < init.duration_s());
     let out: Vec<Pose> = t.points.iter().map(|p| p.pose()).collect();
     assert_eq!(checker.first_replayed_contact(&out, 0.005), None);
