@@ -74,14 +74,15 @@ def load(path: Union[str, "os.PathLike[str]"]) -> Case:
 
 def solve(case: Case, *, margin: float = 0.1, max_time_s: float = 10.0, plant: str = "realistic",
           seed: int = 0, smooth: bool = True, v_max: float = 2.5, a_max: float = 1.0,
-          phi_max: float = 0.7, omega_max: float = 0.5) -> Solution:
+          phi_max: float = 0.7, omega_max: float = 0.5, refine: bool = True) -> Solution:
     """Solves ``case`` as ``autopark tpcap`` does: hybrid A*, smoothing and timing under
-    the limits (TPCAP's by default), then the drive on ``plant`` with ``seed``."""
+    the limits (TPCAP's by default), the time-optimal refinement unless ``refine`` (or
+    ``smooth``) is false, then the drive on ``plant`` with ``seed``."""
     if not isinstance(case, Case):
         raise TypeError(f"argument `case`: expected tpcap.Case, got {type(case).__name__}")
     text = _native.tpcap_solve(case._data, float(margin), float(max_time_s), plant, int(seed),
                                bool(smooth), float(v_max), float(a_max), float(phi_max),
-                               float(omega_max))
+                               float(omega_max), bool(refine))
     return Solution(case, json.loads(text))
 
 

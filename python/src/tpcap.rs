@@ -33,12 +33,13 @@ fn tpcap_parse<'py>(py: Python<'py>, name: &str, text: &str) -> PyResult<Bound<'
     pythonize::pythonize(py, &case).map_err(error)
 }
 
-/// Solves a case: hybrid A*, smoothing and timing, then the drive on the plant. Returns
+/// Solves a case: hybrid A*, smoothing, timing and the time-optimal refinement (`refine`;
+/// off with `smooth` too, as `autopark tpcap --no-smooth`), then the drive on the plant. Returns
 /// `{"record": <run.json>, "trajectory": [[t, x, y, theta, v, phi, a, omega, gear (+1 forward, -1 reverse)]...],
 /// "solution_csv": <solution.csv text>}` as JSON text.
 #[pyfunction]
 #[pyo3(signature = (case, margin=0.1, max_time_s=10.0, plant="realistic", seed=0, smooth=true,
-    v_max=2.5, a_max=1.0, phi_max=0.7, omega_max=0.5))]
+    v_max=2.5, a_max=1.0, phi_max=0.7, omega_max=0.5, refine=true))]
 #[allow(clippy::too_many_arguments)]
 fn tpcap_solve(
     py: Python<'_>,
@@ -52,6 +53,7 @@ fn tpcap_solve(
     a_max: f64,
     phi_max: f64,
     omega_max: f64,
+    refine: bool,
 ) -> PyResult<String> {
     let case = case_of(case)?;
     if !(margin.is_finite() && (0.0..=5.0).contains(&margin)) {
@@ -73,6 +75,9 @@ fn tpcap_solve(
     opts.plant_seed = seed;
     opts.timing.limits = limits(v_max, a_max, phi_max, omega_max)?;
     opts.timing.smooth = smooth;
+    if !(smooth && refine) {
+        opts.timing.time_optimal = None;
+    }
     let mut ctrl = controller(None, "")?;
     let solved = py
         .detach(|| solve(&case, &tpcap_vehicle(), &mut ctrl, &opts))

@@ -45,6 +45,17 @@ def test_solve_and_score_equal_the_cli(case_path, autopark_bin, tmp_path):
     assert blank_timings(ap.tpcap.score(case, sol.solution)) == blank_timings(cli_score)
 
 
+def test_refine_false_is_the_cli_without_refinement(case_path, autopark_bin, tmp_path):
+    # The time-optimal refinement is on by default; refine=False submits the smoothed
+    # path as timed, as `autopark tpcap --no-refine` does, and takes longer.
+    run_cli(autopark_bin, "tpcap", str(case_path), "--no-refine", "--out", str(tmp_path))
+    case = ap.tpcap.load(case_path)
+    plain = ap.tpcap.solve(case, refine=False)
+    assert plain.solution_csv == (tmp_path / "solution.csv").read_text()
+    refined = ap.tpcap.solve(case)
+    assert refined.score()["execution_s"] < plain.score()["execution_s"]
+
+
 def test_a_bad_solution_row_is_named(case_path):
     case = ap.tpcap.load(case_path)
     rows = np.array([[0.0, 1.0, 2.0, 0.0], [0.1, np.nan, 2.0, 0.0]])
