@@ -15,6 +15,7 @@ time standing (intervals under 1 mm: steering turned at a stop), and the rest (s
 steering rate caps).
 """
 import csv
+import json
 import math
 import os
 import statistics
@@ -91,3 +92,17 @@ if total:
         f"where it goes: {total:.1f} s = runs from rest to rest {bound:.1f} s "
         f"+ standing {standing:.1f} s + speed the steering rate caps {total - bound - standing:.1f} s"
     )
+
+# The closed-loop drive of each trajectory on the plant the run used (reported in
+# run.json, not submitted): how many parked, and how many touched something.
+drives = parked = touched = 0
+for r in rows:
+    path = os.path.join(out, r["case"], "run.json")
+    if r["reached"] != "true" or not os.path.exists(path):
+        continue
+    rec = json.load(open(path))
+    drives += 1
+    parked += rec.get("outcome") == "parked"
+    touched += rec.get("collisions", 0) > 0
+if drives:
+    print(f"closed-loop drives (not the submission): {parked} of {drives} parked, {touched} with contact steps")

@@ -140,7 +140,7 @@ pub fn refine(
         phi_rad: limits.phi_rad * opts.limit_fraction,
         omega_rad_s: limits.omega_rad_s * opts.limit_fraction,
     };
-    let rho = corner_reach(vehicle);
+    let rho = vehicle.max_reach_from_rear_axle();
     let (start, goal) = (it.poses[0], it.poses[it.poses.len() - 1]);
     let mut trust = (opts.trust_m, opts.trust_rad, opts.trust_kappa);
     let mut stats = Stats {
@@ -159,6 +159,7 @@ pub fn refine(
         stats.iterations = iteration + 1;
         let t = it.h.iter().sum::<f64>();
         let defect = defect(&it);
+        stats.defect = defect;
         if slack < 1e-9 && defect < 1e-8 && (last_t - t).abs() < 1e-4 {
             break;
         }
@@ -178,7 +179,6 @@ pub fn refine(
             slack,
         });
     }
-    stats.defect = defect(&it);
     // The rows the evaluator reads, integrated from the start so that they agree with
     // the chords and curvatures exactly.
     let poses = integrate(start, &it);
@@ -217,12 +217,6 @@ pub fn refine(
     }
     stats.to_s = traj.duration_s();
     Ok((traj, stats))
-}
-
-/// The farthest footprint corner from the rear axle, m.
-fn corner_reach(v: &Vehicle) -> f64 {
-    let ahead = v.wheelbase + v.front_overhang;
-    ahead.max(v.rear_overhang).hypot(0.5 * v.width)
 }
 
 /// Largest kinematic defect of an iterate, m or rad.
