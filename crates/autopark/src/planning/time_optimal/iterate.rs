@@ -14,6 +14,24 @@ pub(super) struct Iterate {
     pub(super) kappa: Vec<f64>,
     /// Per interval: time step, s.
     pub(super) h: Vec<f64>,
+    /// Per row: signed speed, m/s. The speed is linear in time between rows, so that
+    /// the rows are the samples of a motion a car can drive (see the QP's speed).
+    pub(super) u: Vec<f64>,
+}
+
+/// Row speeds for intervals `d`, `h` of runs `runs`: each interior row of a run the
+/// mean of its two intervals' speeds, the rows at rest (both ends, each cusp) zero.
+pub(super) fn row_speeds(d: &[f64], h: &[f64], runs: &Runs) -> Vec<f64> {
+    let n = d.len();
+    (0..=n)
+        .map(|j| {
+            if j == 0 || j == n || runs.of[j - 1] != runs.of[j] {
+                0.0
+            } else {
+                0.5 * (d[j - 1] / h[j - 1] + d[j] / h[j])
+            }
+        })
+        .collect()
 }
 
 /// The run structure: per run its gear; per interval its run.

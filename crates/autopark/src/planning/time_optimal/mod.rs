@@ -23,10 +23,15 @@
 //!   `p_{k+1} = p_k + d_k (cos m_k, sin m_k)` with `m_k` the mean heading, linearised
 //!   about the last iterate, with slacks (penalised) so that every QP is feasible;
 //! - `|d_k| <= v h_k`, `|kappa_k| <= tan(phi) / l`, the sign of `d_k` the run's gear;
-//! - `|v_k - v_{k-1}| <= a (h_{k-1} + h_k) / 2` (the evaluator's acceleration), with
-//!   `v = d / h` linearised; at rest at both ends and at each cusp, `|d| <= a h^2 / 2` on
-//!   the intervals that meet there, with `h^2` replaced by its tangent, which lies below
-//!   it, so that the linear bound is a true one;
+//! - the speed linear in time between rows: per row a signed speed `u_j`, zero at
+//!   both ends and at each cusp, of the run's sign and at most `v`; per interval
+//!   `d_k = (u_k + u_{k+1}) h_k / 2` (linearised, with slack) and
+//!   `|u_{k+1} - u_k| <= a h_k`. The evaluator's speed `d / h` is then a step's mean
+//!   speed and its acceleration, the change of two means over the time between the
+//!   steps' middles, is within `a` too; and the rows are samples of a motion a car can
+//!   drive. Bounding the evaluator's acceleration alone is not enough: long steps let
+//!   the rows hide a stop (a 5 s last step of 12.5 m at 2.5 m/s into rest reads as
+//!   within the limits, and took a 31 m run 1.1 s under any motion from rest to rest);
 //! - `|phi_k - phi_{k-1}| <= omega (h_{k-1} + h_k) / 2`, `phi = atan(l kappa)`
 //!   linearised, across cusps too; the wheels start straight;
 //! - each row inside a box around its last value sized from the clearance of the last
@@ -199,7 +204,15 @@ fn refine_once(
     let mut slack = f64::INFINITY;
     let mut last_t = f64::INFINITY;
     let mut last_slack = f64::INFINITY;
-    for iteration in 0..opts.max_iterations {
+    // A cut in iterations comes out of the gaining ones: the settling ones are what
+    // brings the kinematics within their tolerance.
+    let iterations = opts
+        .max_iterations
+        .min(opts.max_row_iterations / it.poses.len().max(1))
+        .max(1);
+    let cut = opts.max_iterations - iterations;
+    let gain_iterations = opts.gain_iterations.saturating_sub(cut);
+    for iteration in 0..iterations {
         let clear = clearance::row_clearance(&it.poses, checker, rho, opts.clearance_m);
         let solved = qp::step(&it, &runs, &clear, rho, vehicle, &lim, trust, opts);
         let (next, s) = solved.map_err(|status| RefineError::Solver { iteration, status })?;
@@ -214,13 +227,13 @@ fn refine_once(
         }
         // Slack that no longer falls once the trust region is settling will not go:
         // the rows cannot reach a trajectory within the limits from here.
-        if iteration >= opts.gain_iterations && slack > 1e-6 && slack > 0.99 * last_slack {
+        if iteration >= gain_iterations && slack > 1e-6 && slack > 0.99 * last_slack {
             break;
         }
         last_slack = slack;
         // Shrink the trust region slowly while time is won; once it stalls (or after
         // `gain_iterations`), fast, so that the kinematics settle.
-        let f = if last_t - t < STALL * t || iteration + 1 >= opts.gain_iterations {
+        let f = if last_t - t < STALL * t || iteration + 1 >= gain_iterations {
             opts.settle_shrink
         } else {
             opts.trust_shrink

@@ -11,6 +11,12 @@ pub struct Options {
     pub step_s: f64,
     /// Most SCP iterations.
     pub max_iterations: usize,
+    /// Most SCP work, as rows times iterations: a trajectory of `n` rows gets at most
+    /// `max_row_iterations / n` iterations. The QP's cost grows with its rows, so this
+    /// bounds a refinement's time, deterministically, where a trajectory has many
+    /// (TPCAP case 7's 25 runs: 176 rows, 22 iterations; the other cases have at most
+    /// 82 rows and are not cut).
+    pub max_row_iterations: usize,
     /// First trust radius of a row's position, m.
     pub trust_m: f64,
     /// First trust radius of a row's heading, rad.
@@ -53,15 +59,22 @@ pub struct Options {
 }
 
 impl Default for Options {
+    /// Measured on the 19 TPCAP cases that have a reference (with the speed linear in
+    /// time between rows, see the QP): 12 gaining iterations at 0.5 s steps give
+    /// 263.3 s in all, against 269.5 s with 4 at 0.3 s, for about the same planning
+    /// time (fewer rows, more iterations). 24 at 0.7 s gave 263.0 s, but rows up to
+    /// 1.75 m apart that the closed-loop drives followed worse (17 of 20 parked on the
+    /// ideal car, against 20).
     fn default() -> Self {
         Options {
-            step_s: 0.3,
-            max_iterations: 20,
+            step_s: 0.5,
+            max_iterations: 27,
+            max_row_iterations: default_row_iterations(),
             trust_m: 0.8,
             trust_rad: 0.2,
             trust_kappa: 0.1,
-            trust_shrink: 0.8,
-            gain_iterations: 4,
+            trust_shrink: 0.9,
+            gain_iterations: 12,
             settle_shrink: 0.2,
             limit_fraction: 0.99,
             clearance_m: 0.1,
@@ -73,6 +86,10 @@ impl Default for Options {
             merge_max_runs: 6,
         }
     }
+}
+
+fn default_row_iterations() -> usize {
+    4_000
 }
 
 /// Fewest time steps of a run.

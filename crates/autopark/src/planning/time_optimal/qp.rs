@@ -26,7 +26,8 @@ struct Row {
     b: f64,
 }
 
-/// Where each unknown sits in the QP's vector: three per row, then three per interval.
+/// Where each unknown sits in the QP's vector: three per row, three per interval, then
+/// the rows' speeds.
 #[derive(Clone, Copy)]
 struct Index {
     rows: usize,
@@ -50,6 +51,9 @@ impl Index {
     }
     fn h(self, k: usize) -> usize {
         3 * self.rows + 3 * k + 2
+    }
+    fn u(self, j: usize) -> usize {
+        6 * self.rows - 3 + j
     }
 }
 
@@ -83,13 +87,6 @@ impl Qp {
                 b: sign * b + c0,
             });
         }
-    }
-
-    /// `terms <= b + slack`.
-    fn le_soft(&mut self, mut terms: Vec<(usize, f64)>, b: f64) {
-        let s = self.slack(true);
-        terms.push((s, -1.0));
-        self.le.push(Row { terms, b });
     }
 
     fn le(&mut self, terms: Vec<(usize, f64)>, b: f64) {
@@ -166,14 +163,6 @@ fn limits(
     // phi = atan(l kappa) ~ grad kappa + phi_c about the last kappa.
     let grad = |k: usize| l / (1.0 + (l * it.kappa[k]).powi(2));
     let phi_c = |k: usize| (l * it.kappa[k]).atan() - grad(k) * it.kappa[k];
-    // v = d / h ~ d / hb - (db / hb^2) h + db / hb about the last d and h.
-    let v_terms = |k: usize, sign: f64| {
-        let (db, hb) = (it.d[k], it.h[k]);
-        (
-            [(ix.d(k), sign / hb), (ix.h(k), -sign * db / (hb * hb))],
-            sign * db / hb,
-        )
-    };
     let (kb, hb) = (it.kappa[k], it.h[k]);
     let g = runs.gear[runs.of[k]].sign();
     qp.le(vec![(ix.d(k), -g)], -opts.min_chord_m);
@@ -183,17 +172,34 @@ fn limits(
     // The step: within 30 % of its last value, and no shorter than the floor.
     qp.le(vec![(ix.h(k), 1.0)], 1.3 * hb);
     qp.le(vec![(ix.h(k), -1.0)], -(0.7 * hb).max(opts.min_step_s));
-    let from_rest = k == 0 || runs.of[k - 1] != runs.of[k];
-    let to_rest = k == n - 1 || runs.of[k + 1] != runs.of[k];
-    if from_rest || to_rest {
-        // Starting or ending at rest: v <= a h / 2, i.e. |d| <= a h^2 / 2, with h^2
-        // replaced by its tangent (below it).
-        qp.le_soft(
-            vec![(ix.d(k), g), (ix.h(k), -a_max * hb)],
-            -0.5 * a_max * hb * hb,
-        );
+    // The speed, linear in time between the rows (see the module's documentation):
+    // the chord is what it covers, d = (u_k + u_{k+1}) h / 2 (linearised about the
+    // last u and h); it changes by at most a h over the step, keeps the run's sign and
+    // the limit, and is zero at rest rows (both ends, each cusp).
+    let (ua, ub) = (it.u[k], it.u[k + 1]);
+    qp.abs_le(
+        &[
+            (ix.d(k), 1.0),
+            (ix.u(k), -0.5 * hb),
+            (ix.u(k + 1), -0.5 * hb),
+            (ix.h(k), -0.5 * (ua + ub)),
+        ],
+        (-0.5 * (ua + ub) * hb, 0.0),
+        &[],
+    );
+    qp.abs_le(
+        &[(ix.u(k + 1), 1.0), (ix.u(k), -1.0)],
+        (0.0, 0.0),
+        &[(ix.h(k), a_max)],
+    );
+    if k + 1 < n && runs.of[k + 1] == runs.of[k] {
+        qp.le(vec![(ix.u(k + 1), -g)], 0.0);
+        qp.le(vec![(ix.u(k + 1), g)], lim.v_mps);
+    } else {
+        qp.fix(ix.u(k + 1), 0.0);
     }
     if k == 0 {
+        qp.fix(ix.u(0), 0.0);
         // The wheels start straight: |phi_0| <= omega h_0 / 2.
         qp.abs_le(
             &[(ix.ka(k), grad(k))],
@@ -208,17 +214,6 @@ fn limits(
         (phi_c(k - 1) - phi_c(k), 0.0),
         &[(ix.h(k), 0.5 * om), (ix.h(k - 1), 0.5 * om)],
     );
-    if !from_rest {
-        // The acceleration: |v_k - v_{k-1}| <= a (h_k + h_{k-1}) / 2.
-        let (tk, ck) = v_terms(k, 1.0);
-        let (tp, cp) = v_terms(k - 1, -1.0);
-        let terms: Vec<(usize, f64)> = tk.into_iter().chain(tp).collect();
-        qp.abs_le(
-            &terms,
-            (-(ck + cp), 0.0),
-            &[(ix.h(k), 0.5 * a_max), (ix.h(k - 1), 0.5 * a_max)],
-        );
-    }
 }
 
 /// Each interior row in its box: the clearance `clear[j]` (see the module's
@@ -270,7 +265,7 @@ pub(super) fn step(
     let n = it.d.len();
     let ix = Index { rows: n + 1 };
     let mut qp = Qp {
-        nv: 3 * (n + 1) + 3 * n,
+        nv: 3 * (n + 1) + 3 * n + (n + 1),
         eq: Vec::new(),
         le: Vec::new(),
         slacks: Vec::new(),
@@ -314,6 +309,7 @@ pub(super) fn step(
         d: (0..n).map(|k| z[ix.d(k)]).collect(),
         kappa: (0..n).map(|k| z[ix.ka(k)]).collect(),
         h: (0..n).map(|k| z[ix.h(k)]).collect(),
+        u: (0..=n).map(|j| z[ix.u(j)]).collect(),
     };
     let slack = slacks.iter().map(|&(s, _)| z[s].max(0.0)).sum();
     Ok((next, slack))

@@ -42,6 +42,7 @@ pub(super) fn resample(
         d: Vec::new(),
         kappa: Vec::new(),
         h: Vec::new(),
+        u: Vec::new(),
     };
     // Rows a step of about `step` apart, coarser where that would pass `max_rows`.
     let total = pts[pts.len() - 1].t_s - pts[0].t_s;
@@ -98,5 +99,6 @@ pub(super) fn resample(
             runs.of.push(r);
         }
     }
+    it.u = super::iterate::row_speeds(&it.d, &it.h, &runs);
     Ok((runs, it))
 }

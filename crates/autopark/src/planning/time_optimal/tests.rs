@@ -70,6 +70,40 @@ fn a_long_line_refines_to_the_trapezoid_time() {
     assert!(end.position().distance(DVec2::new(20.0, 0.0)) < 1e-6);
 }
 
+#[test]
+fn long_steps_hide_no_braking_from_the_rest_to_rest_bound() {
+    // 31 m from rest to rest cannot take less than 31 / 2.5 + 2.5 = 14.9 s at the full
+    // limits. Refined hard (long steps that may grow, many iterations, a wide trust
+    // region), the rows once ended in a 5 s step of 12.5 m at 2.5 m/s into rest, which
+    // the evaluator reads as within the limits, and took 13.8 s (TPCAP case 11). The
+    // speed linear in time between rows rules that out; the refinement still finds
+    // the trapezoid (within 2 % of it at the 0.99 of the limits it keeps).
+    let line = Segment::line(Pose::new(0.0, 0.0, 0.0), 31.0, Gear::Forward, 0.1);
+    let mut slow = timed(&[(Gear::Forward, poses(&line))]);
+    for p in &mut slow.points {
+        p.t_s *= 2.0;
+    }
+    let hard = Options {
+        step_s: 1.0,
+        gain_iterations: 32,
+        max_iterations: 47,
+        trust_m: 2.0,
+        trust_shrink: 0.95,
+        ..Options::default()
+    };
+    let world = World::default();
+    let checker = ValidityChecker::contact(&car(), &world);
+    let (t, stats) = refine(&slow, &checker, &car(), &Limits::default(), &hard).unwrap();
+    let d = t.duration_s();
+    let bound = rest_to_rest(31.0, 2.5, 1.0);
+    let kept = rest_to_rest(31.0, 2.475, 0.99);
+    assert!(
+        (bound..=kept * 1.02).contains(&d),
+        "{d} s against {bound} s, {stats:?}"
+    );
+    assert_within_limits(&t);
+}
+
 /// Each gear run's length, from the rows (a row's gear is its interval's).
 fn run_lengths(t: &Trajectory) -> Vec<f64> {
     let mut out = vec![0.0];
