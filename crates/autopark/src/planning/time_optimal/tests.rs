@@ -104,6 +104,33 @@ fn long_steps_hide_no_braking_from_the_rest_to_rest_bound() {
     assert_within_limits(&t);
 }
 
+#[test]
+fn the_row_iteration_budget_bounds_the_iterations_of_a_long_trajectory() {
+    // 20 m timed at half speed, 0.5 s steps: 44 rows, which the refinement takes 5
+    // iterations over; a budget of twice the rows in row-iterations leaves 2.
+    let line = Segment::line(Pose::new(0.0, 0.0, 0.0), 20.0, Gear::Forward, 0.1);
+    let mut slow = timed(&[(Gear::Forward, poses(&line))]);
+    for p in &mut slow.points {
+        p.t_s *= 2.0;
+    }
+    let world = World::default();
+    let checker = ValidityChecker::contact(&car(), &world);
+    let full = refine(&slow, &checker, &car(), &Limits::default(), &Options::default());
+    let (t, s) = full.unwrap();
+    let rows = t.points.len();
+    assert!(s.iterations > 2, "{rows} rows, {s:?}");
+    let budget = Options {
+        max_row_iterations: 2 * rows,
+        ..Options::default()
+    };
+    let iterations = match refine(&slow, &checker, &car(), &Limits::default(), &budget) {
+        Ok((_, s)) => s.iterations,
+        Err(RefineError::NotConverged { iterations, .. }) => iterations,
+        Err(e) => panic!("{e}"),
+    };
+    assert!(iterations <= 2, "{iterations} iterations of {rows} rows");
+}
+
 /// Each gear run's length, from the rows (a row's gear is its interval's).
 fn run_lengths(t: &Trajectory) -> Vec<f64> {
     let mut out = vec![0.0];
