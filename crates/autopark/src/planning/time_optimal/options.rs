@@ -45,7 +45,10 @@ pub struct Options {
     /// `L` m costs at least `2 sqrt(L / a)` s and splits its neighbours), m.
     pub merge_below_m: f64,
     /// Most short runs left out, one SCP each; the first that fails or is no faster
-    /// ends the attempts.
+    /// ends the attempts. None by default since session 13: with the refinement's
+    /// iterations then, the 19 TPCAP cases took 263.3 s with 2 attempts and without,
+    /// and the attempts cost about 12 ms of median planning (with session 12's 4
+    /// gaining iterations they won 2.9 s: cases 5 and 10).
     pub merge_attempts: usize,
     /// No run is left out of a trajectory with more runs than this: there the short
     /// runs are the moves of a squeeze, each needed (TPCAP case 7's 23 in its space),
@@ -82,7 +85,7 @@ impl Default for Options {
             min_step_s: 0.02,
             max_rows: 160,
             merge_below_m: 1.0,
-            merge_attempts: 2,
+            merge_attempts: 0,
             merge_max_runs: 6,
         }
     }

@@ -34,6 +34,21 @@ fn refine_in(init: &Trajectory, checker: &ValidityChecker) -> (Trajectory, Stats
     .unwrap()
 }
 
+/// Leaving short runs out, which the defaults do not (see `Options::merge_attempts`).
+fn merging() -> Options {
+    Options {
+        merge_attempts: 2,
+        ..Options::default()
+    }
+}
+
+/// `init` refined with `opts` where there is nothing to touch.
+fn refine_free_with(init: &Trajectory, opts: &Options) -> (Trajectory, Stats) {
+    let world = World::default();
+    let checker = ValidityChecker::contact(&car(), &world);
+    refine(init, &checker, &car(), &Limits::default(), opts).unwrap()
+}
+
 /// `init` refined where there is nothing to touch.
 fn refine_free(init: &Trajectory) -> (Trajectory, Stats) {
     let world = World::default();
@@ -193,7 +208,7 @@ fn a_cusp_stops_the_car_and_each_run_is_driven_in_its_rest_to_rest_time() {
     assert_eq!(cusp.v_mps, 0.0);
     assert_within_limits(&t);
     // The reverse run it shortened is then left out: 3 m forward, 2 sqrt(3 / 0.99) s.
-    let (m, stats) = refine_free(&init);
+    let (m, stats) = refine_free_with(&init, &merging());
     assert_eq!((m.gear_changes(), stats.merged_runs), (0, 1), "{stats:?}");
     let d = m.duration_s();
     assert!(
@@ -292,7 +307,7 @@ fn a_short_back_up_between_two_forward_runs_is_left_out() {
         (Gear::Reverse, poses(&b)),
         (Gear::Forward, poses(&c)),
     ]);
-    let (t, stats) = refine_free(&init);
+    let (t, stats) = refine_free_with(&init, &merging());
     assert_eq!(stats.merged_runs, 1, "{stats:?}");
     assert_eq!(t.gear_changes(), 0);
     let d = t.duration_s();
@@ -306,7 +321,7 @@ fn a_short_back_up_between_two_forward_runs_is_left_out() {
     // Three runs are more than a cap of two: nothing is left out.
     let capped = Options {
         merge_max_runs: 2,
-        ..Options::default()
+        ..merging()
     };
     let world = World::default();
     let checker = ValidityChecker::contact(&car(), &world);
