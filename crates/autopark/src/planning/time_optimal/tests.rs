@@ -130,7 +130,13 @@ fn the_row_iteration_budget_bounds_the_iterations_of_a_long_trajectory() {
     }
     let world = World::default();
     let checker = ValidityChecker::contact(&car(), &world);
-    let full = refine(&slow, &checker, &car(), &Limits::default(), &Options::default());
+    let full = refine(
+        &slow,
+        &checker,
+        &car(),
+        &Limits::default(),
+        &Options::default(),
+    );
     let (t, s) = full.unwrap();
     let rows = t.points.len();
     assert!(s.iterations > 2, "{rows} rows, {s:?}");
