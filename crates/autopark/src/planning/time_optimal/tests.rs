@@ -55,6 +55,17 @@ fn refine_free(init: &Trajectory) -> (Trajectory, Stats) {
     refine_in(init, &ValidityChecker::contact(&car(), &world))
 }
 
+/// A straight line of `length_m` from rest to rest, timed at the limits and then
+/// slowed (every step doubled), for the refinement to find its time again.
+fn slowed_line(length_m: f64) -> Trajectory {
+    let line = Segment::line(Pose::new(0.0, 0.0, 0.0), length_m, Gear::Forward, 0.1);
+    let mut slow = timed(&[(Gear::Forward, poses(&line))]);
+    for p in &mut slow.points {
+        p.t_s *= 2.0;
+    }
+    slow
+}
+
 /// Every limit kept, on the rows as the evaluator reads them.
 fn assert_within_limits(t: &Trajectory) {
     let (v, a, phi, om) = t.peaks();
@@ -72,11 +83,7 @@ fn a_long_line_refines_to_the_trapezoid_time() {
     // 0.99 = 10.581 s, and never under the 10.5 s of the full limits. The timed
     // path takes the same already; what matters is that the refinement, which
     // starts from a slowed copy (every step doubled), finds it again.
-    let line = Segment::line(Pose::new(0.0, 0.0, 0.0), 20.0, Gear::Forward, 0.1);
-    let mut slow = timed(&[(Gear::Forward, poses(&line))]);
-    for p in &mut slow.points {
-        p.t_s *= 2.0;
-    }
+    let slow = slowed_line(20.0);
     let (t, stats) = refine_free(&slow);
     let d = t.duration_s();
     assert!((10.5..=10.581 * 1.01).contains(&d), "{d} s, {stats:?}");
@@ -93,11 +100,7 @@ fn long_steps_hide_no_braking_from_the_rest_to_rest_bound() {
     // the evaluator reads as within the limits, and took 13.8 s (TPCAP case 11). The
     // speed linear in time between rows rules that out; the refinement still finds
     // the trapezoid (within 2 % of it at the 0.99 of the limits it keeps).
-    let line = Segment::line(Pose::new(0.0, 0.0, 0.0), 31.0, Gear::Forward, 0.1);
-    let mut slow = timed(&[(Gear::Forward, poses(&line))]);
-    for p in &mut slow.points {
-        p.t_s *= 2.0;
-    }
+    let slow = slowed_line(31.0);
     let hard = Options {
         step_s: 1.0,
         gain_iterations: 32,
@@ -123,11 +126,7 @@ fn long_steps_hide_no_braking_from_the_rest_to_rest_bound() {
 fn the_row_iteration_budget_bounds_the_iterations_of_a_long_trajectory() {
     // 20 m timed at half speed, 0.5 s steps: 44 rows, which the refinement takes 5
     // iterations over; a budget of twice the rows in row-iterations leaves 2.
-    let line = Segment::line(Pose::new(0.0, 0.0, 0.0), 20.0, Gear::Forward, 0.1);
-    let mut slow = timed(&[(Gear::Forward, poses(&line))]);
-    for p in &mut slow.points {
-        p.t_s *= 2.0;
-    }
+    let slow = slowed_line(20.0);
     let world = World::default();
     let checker = ValidityChecker::contact(&car(), &world);
     let full = refine(
