@@ -200,11 +200,15 @@ fn print_summary(s: &Solved, out: &Path) {
     }
     if let Some(r) = &g.refined {
         println!(
-            "refined       {:.2} s -> {:.2} s in {} SCP iterations (time scale {:.4}){}",
+            "refined       {:.2} s -> {:.2} s in {} SCP iterations (time scale {:.4}){}{}",
             r.from_s,
             r.to_s,
             r.iterations,
             r.time_scale,
+            match r.iterations_cut {
+                0 => String::new(),
+                n => format!(", {n} cut by the row-iteration budget"),
+            },
             match r.merged_runs {
                 0 => String::new(),
                 n => format!(", {n} short run(s) left out"),

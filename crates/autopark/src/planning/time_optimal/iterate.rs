@@ -25,7 +25,7 @@ pub(super) fn row_speeds(d: &[f64], h: &[f64], runs: &Runs) -> Vec<f64> {
     let n = d.len();
     (0..=n)
         .map(|j| {
-            if j == 0 || j == n || runs.of[j - 1] != runs.of[j] {
+            if runs.at_rest(j) {
                 0.0
             } else {
                 0.5 * (d[j - 1] / h[j - 1] + d[j] / h[j])
@@ -41,4 +41,11 @@ pub(super) struct Runs {
     pub(super) gear: Vec<Gear>,
     /// Per interval: its run.
     pub(super) of: Vec<usize>,
+}
+
+impl Runs {
+    /// Whether row `j` is at rest: the first, the last, or a cusp.
+    pub(super) fn at_rest(&self, j: usize) -> bool {
+        j == 0 || j == self.of.len() || self.of[j - 1] != self.of[j]
+    }
 }

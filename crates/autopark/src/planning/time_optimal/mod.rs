@@ -93,6 +93,10 @@ pub struct Stats {
     /// Short runs left out, their neighbours joined (see [`refine`]).
     #[serde(default)]
     pub merged_runs: usize,
+    /// Iterations [`Options::max_row_iterations`] took from [`Options::max_iterations`]
+    /// for a trajectory of many rows (0: none).
+    #[serde(default)]
+    pub iterations_cut: usize,
 }
 
 /// Why a trajectory could not be refined.
@@ -211,6 +215,7 @@ fn refine_once(
         .min(opts.max_row_iterations / it.poses.len().max(1))
         .max(1);
     let cut = opts.max_iterations - iterations;
+    stats.iterations_cut = cut;
     let gain_iterations = opts.gain_iterations.saturating_sub(cut);
     for iteration in 0..iterations {
         let clear = clearance::row_clearance(&it.poses, checker, rho, opts.clearance_m);

@@ -72,7 +72,7 @@ impl Default for Options {
         Options {
             step_s: 0.5,
             max_iterations: 27,
-            max_row_iterations: default_row_iterations(),
+            max_row_iterations: 4_000,
             trust_m: 0.8,
             trust_rad: 0.2,
             trust_kappa: 0.1,
@@ -89,10 +89,6 @@ impl Default for Options {
             merge_max_runs: 6,
         }
     }
-}
-
-fn default_row_iterations() -> usize {
-    4_000
 }
 
 /// Fewest time steps of a run.

@@ -156,7 +156,6 @@ fn limits(
     trust_kappa: f64,
     opts: &Options,
 ) {
-    let n = it.d.len();
     let l = vehicle.wheelbase;
     let kappa_lim = lim.phi_rad.tan() / l;
     let (a_max, om) = (lim.a_mps2, lim.omega_rad_s);
@@ -192,11 +191,11 @@ fn limits(
         (0.0, 0.0),
         &[(ix.h(k), a_max)],
     );
-    if k + 1 < n && runs.of[k + 1] == runs.of[k] {
+    if runs.at_rest(k + 1) {
+        qp.fix(ix.u(k + 1), 0.0);
+    } else {
         qp.le(vec![(ix.u(k + 1), -g)], 0.0);
         qp.le(vec![(ix.u(k + 1), g)], lim.v_mps);
-    } else {
-        qp.fix(ix.u(k + 1), 0.0);
     }
     if k == 0 {
         qp.fix(ix.u(0), 0.0);

@@ -42,17 +42,21 @@ fn merging() -> Options {
     }
 }
 
-/// `init` refined with `opts` where there is nothing to touch.
-fn refine_free_with(init: &Trajectory, opts: &Options) -> (Trajectory, Stats) {
+/// `init` refined with `opts` where there is nothing to touch, or why not.
+fn try_refine_free(init: &Trajectory, opts: &Options) -> Result<(Trajectory, Stats), RefineError> {
     let world = World::default();
     let checker = ValidityChecker::contact(&car(), &world);
-    refine(init, &checker, &car(), &Limits::default(), opts).unwrap()
+    refine(init, &checker, &car(), &Limits::default(), opts)
+}
+
+/// `init` refined with `opts` where there is nothing to touch.
+fn refine_free_with(init: &Trajectory, opts: &Options) -> (Trajectory, Stats) {
+    try_refine_free(init, opts).unwrap()
 }
 
 /// `init` refined where there is nothing to touch.
 fn refine_free(init: &Trajectory) -> (Trajectory, Stats) {
-    let world = World::default();
-    refine_in(init, &ValidityChecker::contact(&car(), &world))
+    refine_free_with(init, &Options::default())
 }
 
 /// A straight line of `length_m` from rest to rest, timed at the limits and then
@@ -109,9 +113,7 @@ fn long_steps_hide_no_braking_from_the_rest_to_rest_bound() {
         trust_shrink: 0.95,
         ..Options::default()
     };
-    let world = World::default();
-    let checker = ValidityChecker::contact(&car(), &world);
-    let (t, stats) = refine(&slow, &checker, &car(), &Limits::default(), &hard).unwrap();
+    let (t, stats) = refine_free_with(&slow, &hard);
     let d = t.duration_s();
     let bound = rest_to_rest(31.0, 2.5, 1.0);
     let kept = rest_to_rest(31.0, 2.475, 0.99);
@@ -127,24 +129,21 @@ fn the_row_iteration_budget_bounds_the_iterations_of_a_long_trajectory() {
     // 20 m timed at half speed, 0.5 s steps: 44 rows, which the refinement takes 5
     // iterations over; a budget of twice the rows in row-iterations leaves 2.
     let slow = slowed_line(20.0);
-    let world = World::default();
-    let checker = ValidityChecker::contact(&car(), &world);
-    let full = refine(
-        &slow,
-        &checker,
-        &car(),
-        &Limits::default(),
-        &Options::default(),
-    );
-    let (t, s) = full.unwrap();
+    let (t, s) = refine_free(&slow);
     let rows = t.points.len();
-    assert!(s.iterations > 2, "{rows} rows, {s:?}");
+    assert!(
+        s.iterations > 2 && s.iterations_cut == 0,
+        "{rows} rows, {s:?}"
+    );
     let budget = Options {
         max_row_iterations: 2 * rows,
         ..Options::default()
     };
-    let iterations = match refine(&slow, &checker, &car(), &Limits::default(), &budget) {
-        Ok((_, s)) => s.iterations,
+    let iterations = match try_refine_free(&slow, &budget) {
+        Ok((_, s)) => {
+            assert_eq!(s.iterations_cut, budget.max_iterations - 2, "{s:?}");
+            s.iterations
+        }
         Err(RefineError::NotConverged { iterations, .. }) => iterations,
         Err(e) => panic!("{e}"),
     };
@@ -183,13 +182,11 @@ fn a_cusp_stops_the_car_and_each_run_is_driven_in_its_rest_to_rest_time() {
     let a = Segment::line(Pose::new(0.0, 0.0, 0.0), 6.0, Gear::Forward, 0.1);
     let b = Segment::line(a.end().unwrap(), 3.0, Gear::Reverse, 0.1);
     let init = timed(&[(Gear::Forward, poses(&a)), (Gear::Reverse, poses(&b))]);
-    let world = World::default();
-    let checker = ValidityChecker::contact(&car(), &world);
     let keep_runs = Options {
         merge_attempts: 0,
         ..Options::default()
     };
-    let (t, _) = refine(&init, &checker, &car(), &Limits::default(), &keep_runs).unwrap();
+    let (t, _) = refine_free_with(&init, &keep_runs);
     assert_eq!(t.gear_changes(), 1);
     let lengths = run_lengths(&t);
     assert_eq!(lengths.len(), 2);
@@ -328,8 +325,6 @@ fn a_short_back_up_between_two_forward_runs_is_left_out() {
         merge_max_runs: 2,
         ..merging()
     };
-    let world = World::default();
-    let checker = ValidityChecker::contact(&car(), &world);
-    let (t, stats) = refine(&init, &checker, &car(), &Limits::default(), &capped).unwrap();
+    let (t, stats) = refine_free_with(&init, &capped);
     assert_eq!((stats.merged_runs, t.gear_changes()), (0, 2), "{stats:?}");
 }
