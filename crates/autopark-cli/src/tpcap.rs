@@ -200,7 +200,7 @@ fn print_summary(s: &Solved, out: &Path) {
     }
     if let Some(r) = &g.refined {
         println!(
-            "refined       {:.2} s -> {:.2} s in {} SCP iterations (time scale {:.4}){}{}",
+            "refined       {:.2} s -> {:.2} s in {} SCP iterations in all (time scale {:.4}){}{}",
             r.from_s,
             r.to_s,
             r.iterations,
@@ -209,9 +209,9 @@ fn print_summary(s: &Solved, out: &Path) {
                 0 => String::new(),
                 n => format!(", {n} cut by the row-iteration budget"),
             },
-            match r.merged_runs {
-                0 => String::new(),
-                n => format!(", {n} short run(s) left out"),
+            match (r.merge_attempts, r.merged_runs) {
+                (0, _) => String::new(),
+                (a, n) => format!(", {n} short run(s) left out in {a} attempt(s)"),
             }
         );
     }

@@ -23,12 +23,14 @@ struct Row {
     runs_as_searched: usize,
     /// `kept`, `off`, or why the refinement was not kept.
     refined: String,
-    /// The kept refinement's SCP iterations, the uniform slow-down that brought its
-    /// limits back (1: none), the short runs it left out and the iterations the
+    /// The refinement's SCP iterations (with those of its attempts to leave short
+    /// runs out, kept or not), the uniform slow-down that brought its limits back (1:
+    /// none), the short runs it left out, its attempts to, and the iterations the
     /// row-iteration budget cut (empty when it was not kept).
     refine_iterations: Option<usize>,
     time_scale: Option<f64>,
     merged_runs: Option<usize>,
+    merge_attempts: Option<usize>,
     iterations_cut: Option<usize>,
     error: String,
 }
@@ -100,6 +102,7 @@ pub fn run(dir: &Path, opts: &SolveOptions, out: &Path) -> Result<()> {
                     refine_iterations: refined.map(|r| r.iterations),
                     time_scale: refined.map(|r| r.time_scale),
                     merged_runs: refined.map(|r| r.merged_runs),
+                    merge_attempts: refined.map(|r| r.merge_attempts),
                     iterations_cut: refined.map(|r| r.iterations_cut),
                     error: String::new(),
                 }
@@ -121,6 +124,7 @@ pub fn run(dir: &Path, opts: &SolveOptions, out: &Path) -> Result<()> {
                 refine_iterations: None,
                 time_scale: None,
                 merged_runs: None,
+                merge_attempts: None,
                 iterations_cut: None,
                 error: format!("{e:#}"),
             },

@@ -39,14 +39,16 @@ fn every_case_of_a_folder_is_solved_scored_and_tabled() {
         assert_eq!(&r[col("collision_frames")], "0");
         assert_eq!(&r[col("exceeded")], "");
         // What the refinement did: within the default 27 iterations, slowed by at most
-        // the percent or so linearisation leaves, no run left out (merging is off by
-        // default) and, at these cases' 40-50 rows, nothing cut by the row budget.
+        // the percent or so linearisation leaves, no run left out or tried (neither
+        // case has a run under the default 5 cm) and, at these cases' 40-50 rows,
+        // nothing cut by the row budget.
         assert_eq!(&r[col("refined")], "kept");
         let its: usize = r[col("refine_iterations")].parse().unwrap();
         assert!((1..=27).contains(&its), "{its}");
         let scale: f64 = r[col("time_scale")].parse().unwrap();
         assert!((1.0..1.05).contains(&scale), "{scale}");
         assert_eq!(&r[col("merged_runs")], "0");
+        assert_eq!(&r[col("merge_attempts")], "0");
         assert_eq!(&r[col("iterations_cut")], "0");
     }
     assert_eq!(&rows[0][col("case")], "Case2");

@@ -90,7 +90,8 @@ const REPLAY_STEP_M: f64 = 0.01;
 /// What the refinement did.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Stats {
-    /// SCP iterations run.
+    /// SCP iterations run: the first refinement's and every attempt's to leave a short
+    /// run out, kept or not, since each costs planning time.
     pub iterations: usize,
     /// Duration of the trajectory given, s.
     pub from_s: f64,
@@ -104,6 +105,10 @@ pub struct Stats {
     /// Short runs left out, their neighbours joined (see [`refine`]).
     #[serde(default)]
     pub merged_runs: usize,
+    /// Attempts to leave a short run out, kept or not: one more than `merged_runs`
+    /// when the last attempt failed or was no faster, and its trajectory dropped.
+    #[serde(default)]
+    pub merge_attempts: usize,
     /// Iterations [`Options::max_row_iterations`] took from [`Options::max_iterations`]
     /// for a trajectory of many rows (0: none).
     #[serde(default)]
@@ -161,7 +166,8 @@ pub fn refine(
     limits: &Limits,
     opts: &Options,
 ) -> Result<(Trajectory, Stats), RefineError> {
-    let (mut best, mut stats) = refine_once(init, checker, vehicle, limits, opts, false)?;
+    let mut ran = 0;
+    let (mut best, mut stats) = refine_once(init, checker, vehicle, limits, opts, false, &mut ran)?;
     for _ in 0..opts.merge_attempts {
         let runs = merge::runs(&best);
         if runs.len() > opts.merge_max_runs {
@@ -176,26 +182,29 @@ pub fn refine(
         let Some(cand) = merge::without_run(&best, &runs, r) else {
             break;
         };
+        stats.merge_attempts += 1;
         // The candidate's rows are the refined ones, which agree with their chords:
         // resampled, they would not (see `resample`).
-        match refine_once(&cand, checker, vehicle, limits, opts, true) {
+        match refine_once(&cand, checker, vehicle, limits, opts, true, &mut ran) {
             Ok((t, s)) if t.duration_s() < best.duration_s() => {
-                let merged = stats.merged_runs + 1;
                 best = t;
                 stats = Stats {
                     from_s: stats.from_s,
-                    merged_runs: merged,
+                    merged_runs: stats.merged_runs + 1,
+                    merge_attempts: stats.merge_attempts,
                     ..s
                 };
             }
             _ => break,
         }
     }
+    stats.iterations = ran;
     Ok((best, stats))
 }
 
 /// One SCP from `init`, its run structure kept: from its rows as they are with
-/// `keep_rows`, else from each run resampled (see `resample`).
+/// `keep_rows`, else from each run resampled (see `resample`). Adds the SCP iterations
+/// it runs to `iterations_run`, failed or not.
 fn refine_once(
     init: &Trajectory,
     checker: &ValidityChecker,
@@ -203,6 +212,7 @@ fn refine_once(
     limits: &Limits,
     opts: &Options,
     keep_rows: bool,
+    iterations_run: &mut usize,
 ) -> Result<(Trajectory, Stats), RefineError> {
     let (runs, mut it) =
         resample::resample(init, vehicle, limits, opts, keep_rows).map_err(RefineError::Rows)?;
@@ -250,6 +260,7 @@ fn refine_once(
         it = next;
         slack = s;
         stats.iterations = iteration + 1;
+        *iterations_run += 1;
         let t = it.h.iter().sum::<f64>();
         let defect = defect(&it);
         stats.defect = defect;

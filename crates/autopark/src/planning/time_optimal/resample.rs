@@ -66,11 +66,14 @@ pub(super) fn resample(
         }
         // Equal distances along the run, each at the time the given trajectory gets
         // there: the wheels it turns standing then turn over a moving interval, which
-        // the QP times; equal times would leave intervals with no motion.
+        // the QP times; equal times would leave intervals with no motion. Kept rows
+        // need no distances.
         let mut cum = vec![0.0];
-        for q in run.windows(2) {
-            let ds = (q[1].pose().position() - q[0].pose().position()).length();
-            cum.push(cum[cum.len() - 1] + ds);
+        if !keep_rows {
+            for q in run.windows(2) {
+                let ds = (q[1].pose().position() - q[0].pose().position()).length();
+                cum.push(cum[cum.len() - 1] + ds);
+            }
         }
         let len = cum[cum.len() - 1];
         runs.gear.push(gear);

@@ -34,7 +34,7 @@ fn refine_in(init: &Trajectory, checker: &ValidityChecker) -> (Trajectory, Stats
     .unwrap()
 }
 
-/// Leaving short runs out, which the defaults do not (see `Options::merge_attempts`).
+/// Leaving short runs out, as the defaults do (see `Options::merge_attempts`).
 fn merging() -> Options {
     Options {
         merge_attempts: 2,
@@ -329,8 +329,28 @@ fn a_short_back_up_between_two_forward_runs_is_left_out() {
         (Gear::Forward, poses(&c)),
     ]);
     let (t, stats) = refine_free_with(&init, &merging());
-    assert_eq!(stats.merged_runs, 1, "{stats:?}");
+    // One attempt, kept; a second finds no short run in the one run left.
+    assert_eq!(
+        (stats.merged_runs, stats.merge_attempts),
+        (1, 1),
+        "{stats:?}"
+    );
     assert_eq!(t.gear_changes(), 0);
+    // Its iterations are the first SCP's and the attempt's: the work both cost.
+    let world = World::default();
+    let checker = ValidityChecker::contact(&car(), &world);
+    let (lim, opts) = (Limits::default(), merging());
+    let mut first = 0;
+    let (kept, _) = refine_once(&init, &checker, &car(), &lim, &opts, false, &mut first).unwrap();
+    let runs = merge::runs(&kept);
+    let short = (0..runs.len())
+        .min_by(|&a, &b| runs[a].2.total_cmp(&runs[b].2))
+        .unwrap();
+    let cand = merge::without_run(&kept, &runs, short).unwrap();
+    let mut attempt = 0;
+    refine_once(&cand, &checker, &car(), &lim, &opts, true, &mut attempt).unwrap();
+    assert!(first > 0 && attempt > 0);
+    assert_eq!(stats.iterations, first + attempt, "{stats:?}");
     let d = t.duration_s();
     assert!(
         (rest_to_rest(7.7, 2.5, 1.0)..=1.01 * rest_to_rest(7.7, 2.475, 0.99)).contains(&d),
@@ -346,6 +366,11 @@ fn a_short_back_up_between_two_forward_runs_is_left_out() {
     };
     let (t, stats) = refine_free_with(&init, &capped);
     assert_eq!((stats.merged_runs, t.gear_changes()), (0, 2), "{stats:?}");
+    assert_eq!(
+        (stats.merge_attempts, stats.iterations),
+        (0, first),
+        "{stats:?}"
+    );
 }
 
 #[test]
