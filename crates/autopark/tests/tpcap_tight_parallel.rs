@@ -8,6 +8,7 @@
 //! some twenty gear runs of a few centimetres. At the larger margins the search reports at
 //! once that there is no way out, rather than spending its budget.
 
+use autopark::collision::ValidityChecker;
 use autopark::io::tpcap_csv::parse;
 use autopark::io::tpcap_solution::Sample;
 use autopark::model::limits::Limits;
@@ -48,6 +49,12 @@ fn the_tight_parallel_space_is_parked_through_the_searched_escape() {
     // The way in is the escape's many short runs, not a full-lock chain (at most 16).
     let runs = planned.plan.path.gear_runs();
     assert!(runs > 16, "{runs} gear runs");
+    // The search's path, escape and all, keeps the margins it planned with on its swept
+    // motion (conservative advancement, not the moves' own checks).
+    let checker = ValidityChecker::new(&car, &planned.local.world, planned.margins);
+    if let Err(c) = checker.check_path(&planned.plan.path) {
+        panic!("the plan breaks its margins: {c:?}");
+    }
     // The searched escape ran and found the way out, and the plan says so.
     assert!(planned.plan.stats.escape_found, "{:?}", planned.plan.stats);
     assert!(planned.plan.stats.escape_expansions > 0);

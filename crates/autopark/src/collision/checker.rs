@@ -86,7 +86,27 @@ impl<'a> ValidityChecker<'a> {
     /// One segment by conservative advancement (see [`super::swept`]); `index` is
     /// reported in a contact. Returns the smallest clearance over the margins met.
     pub fn check_segment(&self, seg: &Segment, index: usize) -> Result<f64, Contact> {
-        sweep_segment(&self.vehicle, self.world, &self.margins, seg, index)
+        sweep_segment(&self.vehicle, self.world, &self.margins, seg, index, None)
+    }
+
+    /// [`check_segment`](Self::check_segment) from a first pose whose clearance over the
+    /// margins the caller has measured (`slack(first).slack_m`), which it is not measured
+    /// again: a search that checks several short moves from the pose it expands saves one
+    /// footprint distance of the few each move costs.
+    pub fn check_segment_from(
+        &self,
+        seg: &Segment,
+        index: usize,
+        first_slack_m: f64,
+    ) -> Result<f64, Contact> {
+        sweep_segment(
+            &self.vehicle,
+            self.world,
+            &self.margins,
+            seg,
+            index,
+            Some(first_slack_m),
+        )
     }
 
     /// The whole path: the smallest clearance over the margins met, or the first contact.

@@ -31,13 +31,17 @@ pub struct Contact {
 }
 
 /// Sweeps one segment by conservative advancement; `index` is reported in a contact.
-/// Called through [`super::ValidityChecker`], which owns the margins.
+/// Called through [`super::ValidityChecker`], which owns the margins. `first_slack_m`,
+/// when the caller has it, is the clearance over the margins of the segment's first
+/// pose, which is then not measured again (a contact there is measured, for its
+/// obstacle).
 pub(crate) fn sweep_segment(
     vehicle: &Vehicle,
     world: &World,
     margins: &Margins,
     seg: &Segment,
     index: usize,
+    first_slack_m: Option<f64>,
 ) -> Result<f64, Contact> {
     let r = vehicle.max_reach_from_rear_axle();
     let pts = &seg.points;
@@ -50,19 +54,26 @@ pub(crate) fn sweep_segment(
     let mut t = 0.0f64;
     let mut pose = first.pose;
     let mut s_here = first.s;
+    let mut known = first_slack_m.filter(|s| *s >= CONTACT_TOLERANCE_M);
     loop {
-        let sl = world.slack(&vehicle.footprint(pose), margins);
-        min_slack = min_slack.min(sl.slack_m);
-        if sl.slack_m < CONTACT_TOLERANCE_M {
-            return Err(Contact {
-                segment: index,
-                s_m: s_here,
-                pose,
-                obstacle: sl.obstacle,
-                slack_m: sl.slack_m,
-            });
-        }
-        let mut budget = sl.slack_m;
+        let slack_m = match known.take() {
+            Some(s) => s,
+            None => {
+                let sl = world.slack(&vehicle.footprint(pose), margins);
+                if sl.slack_m < CONTACT_TOLERANCE_M {
+                    return Err(Contact {
+                        segment: index,
+                        s_m: s_here,
+                        pose,
+                        obstacle: sl.obstacle,
+                        slack_m: sl.slack_m,
+                    });
+                }
+                sl.slack_m
+            }
+        };
+        min_slack = min_slack.min(slack_m);
+        let mut budget = slack_m;
         // Walk forward while the motion stays within the budget.
         loop {
             let (Some(a), Some(b)) = (pts.get(i), pts.get(i + 1)) else {

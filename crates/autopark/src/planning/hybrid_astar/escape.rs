@@ -18,7 +18,8 @@ use crate::collision::ValidityChecker;
 use crate::model::angle::wrap_pi;
 use crate::model::path::{Gear, Segment};
 use crate::model::vehicle::{advance_arc, Pose};
-use std::collections::{BinaryHeap, HashMap};
+use rustc_hash::FxHashMap;
+use std::collections::BinaryHeap;
 
 /// A way out of a tight goal: full-lock moves alternating gears, each as long as the
 /// margins allow, until the footprint has `escape_clearance_m` of clearance.
@@ -168,7 +169,10 @@ pub(super) fn searched(
         steer: 0,
         gear_changes: 0,
     }];
-    let mut best: HashMap<StepKey, f64> = HashMap::new();
+    // Fx hashing, not the standard SipHash: the keys are grid cells the search makes
+    // itself, not input an attacker chooses, and SipHash was 6.7 % of TPCAP case 7's
+    // planning instructions.
+    let mut best: FxHashMap<StepKey, f64> = FxHashMap::default();
     let mut open = BinaryHeap::new();
     let mut seq = 0u64;
     open.push(QItem {
@@ -222,9 +226,10 @@ pub(super) fn searched(
                 if best.get(&kk).is_some_and(|b| *b <= c)
                     || (!clear
                         && checker
-                            .check_segment(
+                            .check_segment_from(
                                 &Segment::arc(pose, k, SEARCH_STEP_M, g, SEARCH_STEP_M),
                                 0,
+                                here,
                             )
                             .is_err())
                 {

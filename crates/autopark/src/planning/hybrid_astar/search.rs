@@ -13,7 +13,8 @@ use crate::model::path::{Gear, Path, PathPoint, Segment};
 use crate::model::vehicle::{advance_arc, Pose, Vehicle};
 use crate::planning::rs_path;
 use glam::DVec2;
-use std::collections::{BinaryHeap, HashMap, HashSet};
+use rustc_hash::{FxHashMap, FxHashSet};
+use std::collections::BinaryHeap;
 use std::f64::consts::TAU;
 use std::time::Instant;
 
@@ -106,8 +107,9 @@ struct Search<'a> {
     t0: Instant,
     stats: PlanStats,
     nodes: Vec<Node>,
-    best: HashMap<Key, f64>,
-    closed: HashSet<Key>,
+    // Fx hashing (as the escape search's, see there): grid cells, not hostile keys.
+    best: FxHashMap<Key, f64>,
+    closed: FxHashSet<Key>,
     open: BinaryHeap<QItem>,
     seq: u64,
     escapes: Vec<Escape>,
@@ -150,8 +152,8 @@ impl<'a> Search<'a> {
                 steer: 0.0,
                 slack: checker.slack(start).slack_m,
             }],
-            best: HashMap::new(),
-            closed: HashSet::new(),
+            best: FxHashMap::default(),
+            closed: FxHashSet::default(),
             open: BinaryHeap::new(),
             seq: 0,
             escapes: Vec::new(),
@@ -304,7 +306,11 @@ impl<'a> Search<'a> {
                 if node.slack + s1 <= motion + 2.0 * CONTACT_TOLERANCE_M {
                     self.stats.sampled_checks += 1;
                     let seg = Segment::arc(node.pose, k, opts.step_m, gear, opts.sample_spacing_m);
-                    if self.checker.check_segment(&seg, 0).is_err() {
+                    if self
+                        .checker
+                        .check_segment_from(&seg, 0, node.slack)
+                        .is_err()
+                    {
                         continue;
                     }
                 }
