@@ -103,15 +103,15 @@ const MOVE_S: f64 = SEARCH_STEP_M / 0.16;
 const GEAR_CHANGE_S: f64 = 0.5;
 const STEER_S_PER_RAD: f64 = 2.0;
 
-/// The searched escape allows at most this many gear changes (TPCAP case 7 needs 23 at
-/// 0.02 m margins, but some 140 at 0.05 m, which would take minutes to drive); when
+/// The searched escape allows at most this many gear changes (TPCAP case 7 needs about
+/// 25 at 0.02 m margins, but some 140 at 0.05 m, which would take minutes to drive); when
 /// every way within them is tried it reports [`PlanError::NoEscape`].
 pub const SEARCH_MAX_GEAR_CHANGES: usize = 40;
 
 /// After this many expansions it gives up without a verdict, and the main search goes
 /// on with no escape, as it would without it. TPCAP case 7 at 0.02 m margins is left
-/// after 117 000 (0.35 s); keying the states without the steering would take 38 000
-/// (0.13 s) but give a way out 11 s slower to drive.
+/// after 117 000 (0.17 s; 0.35 s before the moves' ends were measured first); keying
+/// the states without the steering took 38 000 but gave a way out 11 s slower to drive.
 const SEARCH_MAX_EXPANSIONS: usize = 200_000;
 
 /// Only goals with less clearance over the margins than this get the searched escape.
@@ -126,9 +126,11 @@ pub const SEARCH_BELOW_M: f64 = 0.16;
 pub const SEARCH_AFTER_EXPANSIONS: usize = 3_000;
 
 /// One state of the searched escape: the pose, the move that led here (gear and
-/// steering, -1, 0 or 1 of full lock) and from where.
+/// steering, -1, 0 or 1 of full lock) and from where, and the pose's clearance over
+/// the margins when the move's check measured it.
 struct Step {
     pose: Pose,
+    slack_m: Option<f64>,
     parent: usize,
     gear: Gear,
     steer: i8,
@@ -164,6 +166,7 @@ pub(super) fn searched(
     let reach_m = checker.vehicle().max_reach_from_rear_axle();
     let mut steps = vec![Step {
         pose: goal,
+        slack_m: None,
         parent: usize::MAX,
         gear: Gear::Forward,
         steer: 0,
@@ -184,6 +187,7 @@ pub(super) fn searched(
     while let Some(QItem { f: cost, node, .. }) = open.pop() {
         let Step {
             pose,
+            slack_m,
             gear,
             steer,
             gear_changes,
@@ -196,7 +200,7 @@ pub(super) fn searched(
             return Ok((None, expansions));
         }
         expansions += 1;
-        let here = checker.slack(pose).slack_m;
+        let here = slack_m.unwrap_or_else(|| checker.slack(pose).slack_m);
         if here >= o.escape_clearance_m {
             return Ok((Some(escape_from(&steps, node, kappa, o)), expansions));
         }
@@ -217,27 +221,49 @@ pub(super) fn searched(
                     + if change { GEAR_CHANGE_S } else { 0.0 }
                     + STEER_S_PER_RAD * lock_rad * f64::from(turn);
                 let kk = key(end, g, st);
-                // The swept check starts with the clearance here, which is `here`: a
-                // move that no footprint point travels farther than it is clear, as the
-                // check would find (one slack instead of one per move; a tight goal is
-                // where this search runs, and it runs tens of thousands of moves).
+                if best.get(&kk).is_some_and(|b| *b <= c) {
+                    continue;
+                }
+                // No footprint point travels farther than `reach` over the move. A move
+                // from a pose clear by more than that is clear (the swept check would
+                // find so from `here`), and its end is measured when it is expanded.
+                // Otherwise the end is measured now, and kept for its expansion: a move
+                // whose end touches is dropped at once (a check from `here` would close
+                // in on the contact in many short steps), and one whose two ends are
+                // clear by `reach` together is clear all along, since clearance falls by
+                // no more than the motion from either end. Only the rest are swept. A
+                // tight goal is where this search runs, over tens of thousands of moves.
+                // (The sweep alone kept a move whose end was within the tolerance of a
+                // contact, a dead end that then held its cell against other ways in:
+                // without those, TPCAP case 7 gets out in 27 runs instead of 25, and its
+                // trajectory takes 92.1 s instead of 96.9.)
                 let reach = SEARCH_STEP_M * (1.0 + reach_m * kappa * f64::from(st.abs()));
                 let clear = here >= CONTACT_TOLERANCE_M && reach * (1.0 + 1e-9) <= here;
-                if best.get(&kk).is_some_and(|b| *b <= c)
-                    || (!clear
+                let slack_m = if clear {
+                    None
+                } else {
+                    let s_end = checker.slack(end).slack_m;
+                    if s_end < CONTACT_TOLERANCE_M {
+                        continue;
+                    }
+                    let both = here + s_end >= reach * (1.0 + 1e-9) + 2.0 * CONTACT_TOLERANCE_M;
+                    if !both
                         && checker
                             .check_segment_from(
                                 &Segment::arc(pose, k, SEARCH_STEP_M, g, SEARCH_STEP_M),
                                 0,
                                 here,
                             )
-                            .is_err())
-                {
-                    continue;
-                }
+                            .is_err()
+                    {
+                        continue;
+                    }
+                    Some(s_end)
+                };
                 best.insert(kk, c);
                 steps.push(Step {
                     pose: end,
+                    slack_m,
                     parent: node,
                     gear: g,
                     steer: st,
