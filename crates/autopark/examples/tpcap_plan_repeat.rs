@@ -2,7 +2,8 @@
 //! without writing anything, so that a profiler sees planning alone: the instruction
 //! counts in the README's Performance section are
 //! `valgrind --tool=callgrind target/release/examples/tpcap_plan_repeat DIR 1 1,4,12,13,16`,
-//! which count what this host's drifting clock cannot. The criterion bench
+//! which count what this host's drifting clock cannot (the search has no wall-clock
+//! budget here, so that the count is of the plan `autopark tpcap` makes). The criterion bench
 //! (`benches/tpcap_plan.rs`) is what times planning.
 //!
 //! `cargo run --release -p autopark --example tpcap_plan_repeat -- DIR [REPS] [CASES]`
@@ -43,7 +44,10 @@ fn run() -> Result<(), String> {
             .collect::<Result<_, _>>()?,
     };
     let car = tpcap_vehicle();
-    let opts = SolveOptions::default();
+    // No wall-clock budget for the search: under valgrind, some 50 times slower, case
+    // 19's first search passed the default 20 s and the count measured another plan.
+    let mut opts = SolveOptions::default();
+    opts.search.max_time_s = 1e6;
     for i in cases {
         let path = format!("{dir}/Case{i}.csv");
         let text = std::fs::read_to_string(&path).map_err(|e| format!("{path}: {e}"))?;

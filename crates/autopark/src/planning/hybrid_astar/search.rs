@@ -29,6 +29,10 @@ struct Node {
     gear: Option<Gear>,
     steer: f64,
     slack: f64,
+    /// The obstacle-free Reeds-Shepp length to the goal, m: the heuristic's term, kept
+    /// for the analytic expansion's test (a Reeds-Shepp solve was a quarter of TPCAP
+    /// case 19's planning, and half of these were the same pose's again).
+    rs_m: f64,
 }
 
 /// Plans a path from `start` to `goal` that keeps `margins` from every obstacle and the
@@ -151,6 +155,7 @@ impl<'a> Search<'a> {
                 gear: None,
                 steer: 0.0,
                 slack: checker.slack(start).slack_m,
+                rs_m: f64::NAN,
             }],
             best: FxHashMap::default(),
             closed: FxHashSet::default(),
@@ -159,8 +164,9 @@ impl<'a> Search<'a> {
             escapes: Vec::new(),
             since_try: usize::MAX,
         };
+        s.nodes[0].rs_m = s.rs_len(start);
         s.open.push(QItem {
-            f: opts.heuristic_weight * s.rs_len(start).max(s.grid.dist_at(start.position())),
+            f: opts.heuristic_weight * s.nodes[0].rs_m.max(s.grid.dist_at(start.position())),
             seq: s.seq,
             node: 0,
         });
@@ -233,7 +239,7 @@ impl<'a> Search<'a> {
     /// from a tight goal.
     fn analytic(&mut self, index: usize, node: Node) -> Result<Option<HybridPlan>, PlanError> {
         let opts = self.opts;
-        let h_rs = self.rs_len(node.pose);
+        let h_rs = node.rs_m;
         self.since_try = self.since_try.saturating_add(1);
         if !(h_rs <= opts.analytic_near_m || self.since_try >= opts.analytic_every) {
             return Ok(None);
@@ -315,6 +321,7 @@ impl<'a> Search<'a> {
                     }
                 }
                 self.best.insert(ckey, g);
+                let rs_m = self.rs_len(end);
                 self.nodes.push(Node {
                     pose: end,
                     g,
@@ -322,11 +329,12 @@ impl<'a> Search<'a> {
                     gear: Some(gear),
                     steer: frac,
                     slack: s1,
+                    rs_m,
                 });
                 self.seq += 1;
                 self.stats.generated += 1;
                 self.open.push(QItem {
-                    f: g + opts.heuristic_weight * self.rs_len(end).max(gd),
+                    f: g + opts.heuristic_weight * rs_m.max(gd),
                     seq: self.seq,
                     node: self.nodes.len() - 1,
                 });
@@ -356,33 +364,35 @@ fn clear_tail(
         all
     };
     for rs in &words {
+        if coarse_contact(checker, rs, from, radius, o.coarse_check_m)? {
+            continue;
+        }
         let tail = rs_path::to_path(rs, from, radius, o.sample_spacing_m)?;
-        if !coarse_contact(checker, &tail, o.coarse_check_m) && checker.check_path(&tail).is_ok() {
+        if checker.check_path(&tail).is_ok() {
             return Ok(Some(tail));
         }
     }
     Ok(None)
 }
 
-/// Whether a sample of `path` every `spacing` metres (and its end) breaks a margin.
-/// Most analytic expansions fail, and usually at a pose that plainly overlaps an
-/// obstacle; this finds those with a few slack evaluations, before the exact swept
-/// check (which creeps along in steps of the clearance) is run on the rest.
-fn coarse_contact(checker: &ValidityChecker, path: &Path, spacing: f64) -> bool {
-    for seg in &path.segments {
-        let mut next = 0.0;
-        let n = seg.points.len();
-        for (i, p) in seg.points.iter().enumerate() {
-            if p.s + 1e-12 < next && i + 1 != n {
-                continue;
-            }
-            next = p.s + spacing;
-            if checker.slack(p.pose).slack_m < CONTACT_TOLERANCE_M {
-                return true;
-            }
-        }
-    }
-    false
+/// Whether a pose of `rs` driven from `from`, at most `spacing` metres apart along it
+/// (and every segment's end), breaks a margin. Most analytic expansions fail, and
+/// usually at a pose that plainly overlaps an obstacle; this finds those with a few
+/// slack evaluations, before the exact swept check (which creeps along in steps of the
+/// clearance) is run on the rest. It samples the word itself, not the path at its
+/// `sample_spacing_m`: building that path, every pose a sine and a cosine, was 16 % of
+/// TPCAP case 19's planning, for the one attempt in many that is not refused here.
+fn coarse_contact(
+    checker: &ValidityChecker,
+    rs: &reeds_shepp::RsPath,
+    from: Pose,
+    radius: f64,
+    spacing: f64,
+) -> Result<bool, PlanError> {
+    let poses = rs.sample((from.x, from.y, from.theta), radius, spacing)?;
+    Ok(poses
+        .iter()
+        .any(|q| checker.slack(Pose::new(q.x, q.y, q.theta)).slack_m < CONTACT_TOLERANCE_M))
 }
 
 /// Search cost of driving `segs` after a primitive of `gear` and steering `steer`, with
@@ -466,4 +476,43 @@ fn assemble(nodes: &[Node], last: usize, tail: Path, kappa: f64, o: &HybridOptio
         }
     }
     Path::new(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::collision::Margins;
+    use crate::model::vehicle::Vehicle;
+    use crate::model::world::{Obstacle, ObstacleId, ObstacleKind};
+    use glam::DVec2;
+
+    #[test]
+    fn the_coarse_test_refuses_a_word_through_a_post_and_passes_one_beside_it() {
+        // A 0.2 m post 5 m ahead on the x axis; the car is 1.8-1.9 m wide, so a word
+        // 10 m straight ahead hits it, and the same 3 m to the side clears it by about
+        // 2 m. Samples every 0.5 m find the post (it is longer than the car is short of
+        // it between two samples: the footprint is 4.7 m long).
+        let post = Obstacle {
+            id: ObstacleId::Named("post".into()),
+            kind: ObstacleKind::Other,
+            polygon: crate::geometry::Polygon::rect(DVec2::new(5.0, -0.1), DVec2::new(5.2, 0.1))
+                .unwrap(),
+        };
+        let world = World {
+            boundary: None,
+            obstacles: vec![post],
+        };
+        let car = Vehicle::camry();
+        let checker = ValidityChecker::new(&car, &world, Margins::uniform(0.1));
+        let r = 5.0;
+        for (y, hits) in [(0.0, true), (3.0, false)] {
+            let from = Pose::new(-2.0, y, 0.0);
+            let rs = reeds_shepp::solve((from.x, from.y, 0.0), (8.0, y, 0.0), r).unwrap();
+            assert_eq!(
+                coarse_contact(&checker, &rs, from, r, 0.5).unwrap(),
+                hits,
+                "y {y}"
+            );
+        }
+    }
 }
