@@ -4,13 +4,17 @@
 //
 // lotView(canvas, lot) takes the lot's geometry as `report::lot_json` gives it (bounds,
 // drivable, obstacles, spaces with their corners, vehicle), sizes the canvas to the
-// lot's aspect, and returns the world-to-canvas mapping and the drawing steps.
+// lot's aspect (at most as tall as it is wide), and returns the world-to-canvas mapping and the drawing steps.
 "use strict";
 function lotView(cv, lot) {
   const ctx = cv.getContext("2d");
   const [x0, y0, x1, y1] = lot.bounds;
   const pad = 20;
-  const scale = Math.min((cv.width - 2 * pad) / (x1 - x0), (cv.height - 2 * pad) / (y1 - y0));
+  // A tall lot (a TPCAP case's slot and its aisle) may make the canvas taller than
+  // the page gave it, up to as tall as it is wide: fitted to the given height, it was a
+  // strip a quarter of the canvas wide, too small to see a squeeze in.
+  const tallest = Math.max(cv.height, cv.width);
+  const scale = Math.min((cv.width - 2 * pad) / (x1 - x0), (tallest - 2 * pad) / (y1 - y0));
   cv.height = Math.ceil((y1 - y0) * scale + 2 * pad);
   const X = (x) => pad + (x - x0) * scale;
   const Y = (y) => cv.height - pad - (y - y0) * scale;
