@@ -4,7 +4,8 @@
 //
 // lotView(canvas, lot) takes the lot's geometry as `report::lot_json` gives it (bounds,
 // drivable, obstacles, spaces with their corners, vehicle), sizes the canvas to the
-// lot's aspect (at most as tall as it is wide), and returns the world-to-canvas mapping and the drawing steps.
+// lot's aspect (at most as tall as it is wide), and returns the world-to-canvas
+// mapping and the drawing steps.
 "use strict";
 function lotView(cv, lot) {
   const ctx = cv.getContext("2d");
